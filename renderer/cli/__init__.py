@@ -1,0 +1,38 @@
+"""``hatchrender`` command line: subcommands are imported only when used."""
+from __future__ import annotations
+
+import click
+
+from hatchgen.cli import LazyGroup
+from hatchgen.errors import run_cli
+
+COMMANDS = {
+    "render": ("renderer.cli.render", "render", "Render a scene (or the teapot) to a PNG."),
+    "compare": ("renderer.cli.compare", "compare", "Render one scene with several atlases into a contact sheet + metrics."),
+    "tone-curve": ("renderer.cli.tone_curve", "tone_curve", "Measure rendered tone against lighting; exit 3 when not monotone."),
+    "turntable": ("renderer.cli.turntable", "turntable", "Render a turntable animation (GIF/MP4) and its flicker."),
+    "bench": ("renderer.cli.bench", "bench", "Benchmark rendering: accuracy versus time, Pareto table and plot."),
+    "view": ("renderer.cli.view", "view", "Open the interactive viewer (seed's mouse and keys)."),
+}
+
+
+@click.group(cls=LazyGroup, commands_map=COMMANDS, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="hatchgen", prog_name="hatchrender")
+def cli():
+    """Draw meshes with hatchgen's ramps and atlases (moderngl, headless EGL or a window).
+
+    \b
+    Examples:
+      hatchrender render --shader penink --atlas crosshatch --out out/teapot.png
+      hatchrender render assets/scenes/teapot_penink.toml --size 512x512 --out out/a.png
+
+    Add --debug to any command to see a traceback instead of a one-line error.
+    """
+
+
+def main(argv=None) -> int:
+    return run_cli(cli, "hatchrender", argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
