@@ -1,0 +1,161 @@
+"""Wrap-around seams of tone tiles: measure them, remove them, resample without adding any.
+
+The seam ratio is the mean absolute difference across the wrap border divided
+by the mean absolute difference between interior neighbours in the same
+direction, the worse of the two directions: the definition ``hatchgen measure``
+uses (:func:`hatchgen.measure.seam_ratios`). 1 means the border looks like any
+other pair of neighbouring pixels; a visible seam is well above 1.
+
+Seams are removed by image quilting (Efros & Freeman 2001): near each wrap
+border the tile is replaced by its half-offset copy (which is continuous
+there), switching between the two along a minimum-difference path so strokes
+keep their drawn look, with a one-pixel feather on the cut.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["seam_ratio", "make_tileable", "resample_periodic"]
+
+
+def seam_ratio(tile: np.ndarray) -> float:
+    """Worst direction's wrap-border / interior mean |difference| (``hatchgen.measure`` definition).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.tile(np.linspace(0, 1, 8), (8, 1))      # a ramp: a jump at the wrap
+    >>> round(seam_ratio(x), 2), round(seam_ratio(np.ones((4, 4))), 2)
+    (7.0, 1.0)
+    """
+    from hatchgen.measure import seam_ratios
+
+    ratio_x, ratio_y = seam_ratios(np.asarray(tile, dtype=np.float64))[:2]
+    return float(max(ratio_x, ratio_y))
+
+
+def _closed_min_cut(cost: np.ndarray) -> np.ndarray:
+    """Per-row column of the cheapest 8-connected top-to-bottom path that ends where it starts.
+
+    ``cost`` is (rows, width). The path wraps vertically (row 0 follows the last
+    row), so a tile cut along it stays tileable.
+    """
+    rows, width = cost.shape
+    big = 1e18
+    # acc[s, c]: cheapest path starting at column s in row 0 and reaching column c
+    acc = np.full((width, width), big)
+    acc[np.arange(width), np.arange(width)] = cost[0]
+    back = np.zeros((rows, width, width), dtype=np.int8)
+    for r in range(1, rows):
+        left = np.concatenate([np.full((width, 1), big), acc[:, :-1]], axis=1)
+        right = np.concatenate([acc[:, 1:], np.full((width, 1), big)], axis=1)
+        stack = np.stack([left, acc, right])          # predecessor column c-1, c, c+1
+        choice = np.argmin(stack, axis=0)
+        acc = np.take_along_axis(stack, choice[None], axis=0)[0] + cost[r][None, :]
+        back[r] = choice.astype(np.int8) - 1
+    # close the loop: last row's column within one of the start column
+    best, best_s, best_c = big, 0, 0
+    for s in range(width):
+        for c in (s - 1, s, s + 1):
+            if 0 <= c < width and acc[s, c] < best:
+                best, best_s, best_c = acc[s, c], s, c
+    path = np.zeros(rows, dtype=np.int64)
+    path[-1] = best_c
+    for r in range(rows - 1, 0, -1):
+        path[r - 1] = path[r] + back[r, best_s, path[r]]
+    return path
+
+
+def _fix_vertical_seam(f: np.ndarray, band: int, feather: float) -> np.ndarray:
+    """Remove the seam between the last and the first column of a (T, n, n) stack, one cut for all tones."""
+    n = f.shape[2]
+    a = np.roll(f, band, axis=2)[:, :, : 2 * band]         # the band around the wrap, seam in the middle
+    # the replacement: the band around an interior column pair (k-1, k), chosen where neighbouring
+    # columns differ least, so the new wrap border is as quiet as the quietest interior line
+    # (the band k-band .. k+band must not contain the wrap itself; ties go to the pair nearest the middle)
+    ks = np.arange(band, n - band + 1)
+    pair_cost = np.abs(f[:, :, ks - 1] - f[:, :, ks]).sum(axis=(0, 1)) + 1e-9 * np.abs(ks - n // 2)
+    k = int(ks[np.argmin(pair_cost)])
+    b = np.roll(f, band - k, axis=2)[:, :, : 2 * band]
+    cost = ((a - b) ** 2).sum(axis=0)
+    keep = int(np.ceil(feather / 2)) + 1                    # keep the feathered cuts inside each half band
+    cost[:, :keep] += 1e6
+    cost[:, band - keep: band + keep] += 1e6
+    cost[:, 2 * band - keep:] += 1e6
+    left = _closed_min_cut(cost[:, : band])                # switch a -> b
+    right = _closed_min_cut(cost[:, band:]) + band         # switch b -> a
+    cols = np.arange(2 * band)[None, :]
+    # weight of b: 1 between the cuts, a linear feather of ``feather`` pixels across each cut
+    w_left = np.clip((cols - left[:, None]) / feather + 0.5, 0.0, 1.0)
+    w_right = np.clip((right[:, None] - cols) / feather + 0.5, 0.0, 1.0)
+    wb = np.minimum(w_left, w_right)[None]
+    out = np.roll(f, band, axis=2).copy()
+    out[:, :, : 2 * band] = a * (1.0 - wb) + b * wb
+    return np.roll(out, -band, axis=2)
+
+
+def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float | None = None) -> np.ndarray:
+    """Remove the wrap-around seams of a (n, n) tile or a (T, n, n) stack by quilting.
+
+    Near each wrap border the tile is replaced by a band taken around the
+    quietest interior column (row) pair, where it is continuous, switching
+    along a minimum-difference cut with a short cross-fade. A stack shares one
+    cut, so a pixelwise order between tones (nesting) is kept exactly: the
+    result is a per-pixel convex combination with the same weights for every tone.
+
+    Parameters
+    ----------
+    tiles : ndarray
+        Square float64 tile(s), 1 = paper.
+    band : int, optional
+        Half-width in pixels of the region each side of a wrap border that may be
+        replaced; default ``n // 8`` clamped to 8..48 (at most ``n // 4``).
+    feather : float, optional
+        Width in pixels of the cross-fade across each cut; default ``band / 4``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.ndimage import gaussian_filter
+    >>> x = gaussian_filter(np.random.default_rng(0).random((48, 48)), 1.5, mode="wrap")[:32, :32]  # a crop
+    >>> bool(seam_ratio(x) > 2), bool(seam_ratio(make_tileable(x)) < 1.2)
+    (True, True)
+    """
+    f = np.asarray(tiles, dtype=np.float64)
+    single = f.ndim == 2
+    f = f[None] if single else f
+    n = f.shape[1]
+    band = int(band or min(48, max(8, n // 8)))
+    band = max(4, min(band, n // 4))
+    feather = float(feather or band / 4)
+    feather = float(np.clip(feather, 1.0, (band - 2) / 2))
+    f = _fix_vertical_seam(f, band, feather)
+    f = np.swapaxes(_fix_vertical_seam(np.swapaxes(f, 1, 2), band, feather), 1, 2)
+    return f[0] if single else f
+
+
+def resample_periodic(tile: np.ndarray, side: int) -> np.ndarray:
+    """Resample a (h, w) float image to (side, side) with Lanczos, treating it as periodic.
+
+    The image is wrap-padded before Pillow resamples it, so the filter near a
+    border sees the opposite border (no seam is introduced and none is hidden).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> resample_periodic(np.ones((10, 20)) * 0.5, 8).shape
+    (8, 8)
+    """
+    from PIL import Image
+
+    f = np.asarray(tile, dtype=np.float64)
+    h, w = f.shape
+    if (h, w) == (side, side):
+        return f.copy()
+    pad_y = min(h, max(4, int(np.ceil(3 * h / side)) + 2))
+    pad_x = min(w, max(4, int(np.ceil(3 * w / side)) + 2))
+    padded = np.pad(f, ((pad_y, pad_y), (pad_x, pad_x)), mode="wrap").astype(np.float32)
+    image = Image.fromarray(padded, mode="F")
+    box = (pad_x, pad_y, pad_x + w, pad_y + h)
+    out = np.asarray(image.resize((side, side), Image.Resampling.LANCZOS, box=box), dtype=np.float64)
+    return np.clip(out, 0.0, 1.0)

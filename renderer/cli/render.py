@@ -1,0 +1,103 @@
+"""``hatchrender render``: render a scene (or the default teapot) to a PNG; flags override the scene."""
+from __future__ import annotations
+
+import io
+import sys
+from pathlib import Path
+
+import click
+
+from hatchgen.errors import InputError
+
+__all__ = ["render", "parse_size", "write_png"]
+
+
+def parse_size(text: str) -> list:
+    """``"WxH"`` -> [W, H].
+
+    Examples
+    --------
+    >>> parse_size("640x480")
+    [640, 480]
+    """
+    parts = str(text).lower().split("x")
+    if len(parts) != 2 or not all(p.isdigit() for p in parts) or not all(1 <= int(p) <= 8192 for p in parts):
+        raise InputError(f"--size: {text!r} is not WxH (allowed: e.g. 1024x1024, each side 1..8192)")
+    return [int(parts[0]), int(parts[1])]
+
+
+def write_png(path: Path, image) -> Path:
+    """Atomic, deterministic PNG (no metadata, compress_level 6)."""
+    from PIL import Image
+
+    from hatchgen.io.atomic import atomic_write_bytes
+
+    buf = io.BytesIO()
+    Image.fromarray(image).save(buf, format="PNG", compress_level=6)
+    return atomic_write_bytes(Path(path), buf.getvalue())
+
+
+@click.command("render")
+@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
+@click.option("--mesh", help="teapot | sphere | torus | a mesh file path")
+@click.option("--shader", type=click.Choice(["basic", "toon", "penink", "wireframe", "textured"]))
+@click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | an atlas .json")
+@click.option("--mode", type=click.Choice(["seed", "array"]))
+@click.option("--size", help="WxH, e.g. 1024x1024")
+@click.option("--samples", type=int, help="MSAA samples (0 = off)")
+@click.option("--lighting", type=click.Choice(["vertex", "fragment"]))
+@click.option("--theta", type=float, help="camera polar angle (rad)")
+@click.option("--phi", type=float, help="camera azimuth (rad)")
+@click.option("--r", "radius", type=float, help="camera distance")
+@click.option("--light-theta", type=float)
+@click.option("--light-phi", type=float)
+@click.option("--no-highlights", is_flag=True)
+@click.option("--no-silhouettes", is_flag=True)
+@click.option("--out", required=True, type=click.Path(dir_okay=False), help="output PNG")
+def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta, phi, radius, light_theta,
+           light_phi, no_highlights, no_silhouettes, out):
+    """Render SCENE_FILE (TOML; default: the teapot in pen-and-ink array mode) to --out.
+
+    \b
+    Examples:
+      hatchrender render --shader toon --size 512x512 --out out/toon.png
+      hatchrender render assets/scenes/teapot_penink.toml --mode seed --out out/seed.png
+    """
+    from renderer.scene import load_scene
+
+    overrides = {}
+    for key, value in (("mesh.source", mesh), ("style.shader", shader), ("style.atlas", atlas),
+                       ("style.mode", mode), ("output.samples", samples), ("style.lighting", lighting),
+                       ("camera.theta", theta), ("camera.phi", phi), ("camera.r", radius),
+                       ("light.theta", light_theta), ("light.phi", light_phi)):
+        if value is not None:
+            overrides[key] = value
+    if size is not None:
+        overrides["output.size"] = parse_size(size)
+    if no_highlights:
+        overrides["style.highlights"] = False
+    if no_silhouettes:
+        overrides["style.silhouettes"] = False
+    # CLI paths are relative to the working directory, not to the scene file
+    for key in ("mesh.source", "style.atlas"):
+        value = overrides.get(key)
+        if value is not None and (value.endswith(".json") or "/" in value or Path(value).suffix):
+            overrides[key] = str(Path(value).resolve())
+    out_path = Path(out)
+    if not out_path.parent.exists():
+        raise InputError(f"--out: directory '{out_path.parent}' does not exist")
+    if out_path.suffix.lower() != ".png":
+        raise InputError(f"--out: {out!r} is not a .png file name (allowed: *.png)")
+    scene = load_scene(scene_file, overrides=overrides)
+
+    from renderer.pipeline import Renderer
+
+    renderer = Renderer()
+    try:
+        image = renderer.render(scene)
+        for note in renderer.notes:
+            print(f"hatchrender: {note}", file=sys.stderr)
+        write_png(out_path, image)
+    finally:
+        renderer.release()
+    print(f"hatchrender: wrote {out_path} ({image.shape[1]}x{image.shape[0]})", file=sys.stderr)

@@ -1,0 +1,73 @@
+"""``python -m renderer.demo --out out``: the teapot in every mode, plus the atlases and ramps it used.
+
+This is what ``make demo`` runs. It prints each file it writes.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+#: file stem -> scene overrides (on top of assets/scenes/teapot_penink.toml)
+SHOTS = {
+    "basic_fragment": {"style.shader": "basic"},
+    "basic_vertex": {"style.shader": "basic", "style.lighting": "vertex"},
+    "toon": {"style.shader": "toon"},
+    "penink_seed_crosshatch": {"style.mode": "seed"},
+    "penink_array_crosshatch": {},
+    "penink_array_stipple": {"style.atlas": "stipple"},
+    "penink_array_bricks": {"style.atlas": "bricks"},
+    "wireframe": {"style.shader": "wireframe"},
+    "textured_atlas": {"style.shader": "textured", "style.uv_scale": 1.0},
+    "textured_checker": {"style.shader": "textured", "style.texture": "checker"},
+}
+SCENE = Path(__file__).resolve().parents[1] / "assets" / "scenes" / "teapot_penink.toml"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="out")
+    ap.add_argument("--size", type=int, default=768)
+    args = ap.parse_args(argv)
+
+    from hatchgen.errors import InputError
+    from hatchgen.io.atomic import check_writable_dir
+    from hatchgen.io.png_json import write_atlas
+    from hatchgen.presets import load_atlas, load_ramp
+    from renderer.cli.render import write_png
+    from renderer.pipeline import Renderer
+    from renderer.scene import load_scene
+
+    try:
+        out = check_writable_dir(Path(args.out))
+        base = load_scene(SCENE, overrides={"output.size": [args.size, args.size]})
+        renderer = Renderer()
+    except InputError as exc:
+        print(f"demo: error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        for stem, changes in SHOTS.items():
+            scene = base.replace(**changes)
+            path = write_png(out / f"teapot_{stem}.png", renderer.render(scene))
+            print(f"wrote {path}")
+        print("notes: " + "; ".join(renderer.notes))
+        st = base.style
+        for name in ("crosshatch", "stipple", "bricks"):
+            atlas = load_atlas(name, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed)
+            print(f"wrote {write_atlas(atlas, out / 'atlases')}")
+        ramps = {"diffuse": load_ramp("diffuse", width=st.ramp_width, bands=st.diffuse_bands),
+                 "specular": load_ramp("specular", width=st.ramp_width, threshold=st.specular_threshold),
+                 "edge": load_ramp("edge", width=st.ramp_width, threshold=st.edge_threshold)}
+        (out / "ramps").mkdir(exist_ok=True)
+        for kind, ramp in ramps.items():
+            image = np.repeat(np.asarray(ramp, np.uint8)[None, :, None], 16, axis=0).repeat(3, axis=2)
+            print(f"wrote {write_png(out / 'ramps' / f'{kind}.png', image)}")
+    finally:
+        renderer.release()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""GPU-side helpers of the pipeline: texture uploads and program building (moderngl + PyOpenGL)."""

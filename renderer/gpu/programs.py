@@ -1,0 +1,69 @@
+"""Programs and vertex arrays: compose stage files with a scene's features, compile once, cache by key."""
+from __future__ import annotations
+
+import numpy as np
+
+from renderer.shaderlib import SHADER_FEATURES, compose
+
+__all__ = ["program_sources", "build_program", "mesh_buffers", "build_vao", "set_uniform"]
+
+STAGES = {
+    "basic": "basic.frag", "toon": "toon.frag", "penink": "penink.frag",
+    "wireframe": "wireframe.frag", "textured": "textured.frag", "gbuffer": "gbuffer.frag",
+}
+
+
+def program_sources(fragment: str, features, values: dict | None = None) -> tuple:
+    """(vertex source, fragment source) for a fragment stage name and a feature set.
+
+    ``features`` may include state-only features (MSAA, MIPMAP): they are not defines.
+    ``values`` adds valued defines (``TONE_COUNT``...).
+    """
+    defines = {name: True for name in sorted(features) if name in SHADER_FEATURES}
+    defines.update(values or {})
+    return compose("mesh.vert", defines=defines), compose(STAGES[fragment], defines=defines)
+
+
+def build_program(ctx, vertex_source: str, fragment_source: str):
+    """Compile and link; a compiler message keeps the ``// files:`` map of the composed source."""
+    import moderngl
+
+    try:
+        return ctx.program(vertex_shader=vertex_source, fragment_shader=fragment_source)
+    except moderngl.Error as exc:
+        files = fragment_source.splitlines()[1] + " | vertex " + vertex_source.splitlines()[1]
+        raise RuntimeError(f"shader compile/link failed: {exc}\n{files}") from None
+
+
+def mesh_buffers(ctx, mesh) -> tuple:
+    """Interleaved float32 vertex buffer (position, normal, uv) and uint32 index buffer."""
+    vertices = np.concatenate(
+        [np.asarray(mesh.positions, np.float64), np.asarray(mesh.normals, np.float64), np.asarray(mesh.uv, np.float64)],
+        axis=1,
+    ).astype(np.float32)
+    indices = np.ascontiguousarray(np.asarray(mesh.faces).reshape(-1).astype(np.uint32))
+    return ctx.buffer(np.ascontiguousarray(vertices).tobytes()), ctx.buffer(indices.tobytes()), int(indices.size)
+
+
+def build_vao(ctx, program, vbo, ibo):
+    """A VAO over the interleaved buffer; attributes the compiler stripped become padding."""
+    parts, names = [], []
+    for name, fmt, pad in (("in_position", "3f", "12x"), ("in_normal", "3f", "12x"), ("in_texcoord_0", "2f", "8x")):
+        if program.get(name, None) is not None:
+            parts.append(fmt)
+            names.append(name)
+        else:
+            parts.append(pad)
+    return ctx.vertex_array(program, [(vbo, " ".join(parts), *names)], index_buffer=ibo, index_element_size=4)
+
+
+def set_uniform(program, name: str, value):
+    """Set a uniform if the program kept it (unused uniforms are optimized away)."""
+    member = program.get(name, None)
+    if member is None:
+        return False
+    if isinstance(value, np.ndarray) and value.shape == (4, 4):
+        member.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())  # column-major
+    else:
+        member.value = tuple(float(v) for v in value) if isinstance(value, (tuple, list, np.ndarray)) else value
+    return True

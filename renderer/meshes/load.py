@@ -1,0 +1,168 @@
+"""load_mesh: a built-in name or a mesh file (through trimesh) -> a clean :class:`Mesh`.
+
+Files: OBJ, PLY, STL, GLB/glTF, OFF. trimesh is used with ``process=False``
+(it would otherwise merge vertices and silently drop NaN rows); validation
+and cleanup are ours (:func:`renderer.meshes.mesh.build_mesh`). Any failure
+is an :class:`~hatchgen.errors.InputError` naming the file and the problem.
+
+Limits: files up to ``MAX_FILE_BYTES`` (512 MiB) and ``MAX_FACES`` (20 M)
+triangles after loading.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from hatchgen.errors import InputError
+from renderer.meshes.mesh import Mesh, build_mesh
+
+__all__ = ["load_mesh", "BUILTIN", "MESH_EXTENSIONS", "MAX_FILE_BYTES", "MAX_FACES"]
+
+BUILTIN = ("teapot", "sphere", "torus")
+MESH_EXTENSIONS = (".obj", ".ply", ".stl", ".glb", ".gltf", ".off")
+MAX_FILE_BYTES = 512 * 2**20
+MAX_FACES = 20_000_000
+
+
+def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source"):
+    """Return the mesh ``source``: "teapot", "sphere", "torus" or a file path.
+
+    Parameters
+    ----------
+    source : str or Path
+        Built-in name or a path; a relative path is resolved against ``base_dir``
+        (the scene file's folder) when given.
+    base_dir : str or Path, optional
+    tessellation : int
+        Quads per patch side for the teapot; segments for sphere and torus are ``4 * tessellation``.
+    label : str
+        How the input is named in error messages.
+
+    Examples
+    --------
+    >>> m = load_mesh("teapot", tessellation=4)
+    >>> m.faces.shape[1], m.notes[0].startswith("teapot:")
+    (3, True)
+    >>> load_mesh("cube.xyz")
+    Traceback (most recent call last):
+    ...
+    hatchgen.errors.InputError: [mesh].source: 'cube.xyz' has an unknown extension '.xyz' (allowed: teapot, sphere, torus, or a .obj, .ply, .stl, .glb, .gltf, .off file)
+    """
+    allowed = f"{', '.join(BUILTIN)}, or a {', '.join(MESH_EXTENSIONS)} file"
+    name = str(source)
+    if name == "teapot":
+        from renderer.meshes.teapot import teapot
+
+        return teapot(tessellation)
+    if name in ("sphere", "torus"):
+        from renderer.meshes import primitives
+
+        segments = min(max(4 * int(tessellation), 8), 4096)
+        return getattr(primitives, name)(segments=segments)
+    path = Path(name).expanduser()
+    if not path.is_absolute() and base_dir is not None:
+        path = Path(base_dir) / path
+    extension = path.suffix.lower()
+    if extension not in MESH_EXTENSIONS:
+        raise InputError(f"{label}: {name!r} has an unknown extension {extension or '(none)'!r} (allowed: {allowed})")
+    if not path.is_file():
+        raise InputError(f"{label}: {str(path)!r} does not exist or is not a file (allowed: {allowed})")
+    try:
+        size = path.stat().st_size
+        with open(path, "rb"):
+            pass
+    except OSError as exc:
+        raise InputError(f"{label}: {str(path)!r} cannot be read ({exc.strerror or exc})") from None
+    if size == 0:
+        raise InputError(f"{label}: {str(path)!r} is empty (allowed: a mesh file with faces)")
+    if size > MAX_FILE_BYTES:
+        raise InputError(f"{label}: {str(path)!r} is {size / 2**20:.0f} MiB (allowed: up to {MAX_FILE_BYTES // 2**20} MiB)")
+    return _load_file(path, label)
+
+
+def _load_file(path, label):
+    import trimesh
+
+    where = f"{label}: {str(path)!r}"
+    try:
+        loaded = trimesh.load(str(path), process=False)
+    except Exception as exc:  # trimesh raises many kinds on bad data; none may escape as a traceback
+        detail = " ".join(str(exc).split())[:200] or exc.__class__.__name__
+        raise InputError(f"{where} cannot be parsed as a mesh ({exc.__class__.__name__}: {detail})") from None
+    parts = _triangle_meshes(loaded)
+    if not parts:
+        raise InputError(f"{where} has no triangle faces (allowed: a mesh file with faces; truncated or not a mesh?)")
+    n_faces = sum(len(p.faces) for _, p in parts)
+    if n_faces > MAX_FACES:
+        raise InputError(f"{where} has {n_faces} faces (allowed: up to {MAX_FACES})")
+
+    positions, faces, normals, uvs, groups = [], [], [], [], {}
+    offset = face_offset = 0
+    for part_name, part in parts:
+        vertices = np.asarray(part.vertices, dtype=np.float64)
+        part_faces = np.asarray(part.faces)
+        if part_faces.size and (part_faces.min() < 0 or part_faces.max() >= len(vertices)):
+            raise InputError(
+                f"{where}: a face indexes vertex {int(part_faces.max())} of {len(vertices)} (allowed: 0..{len(vertices) - 1})"
+            )
+        positions.append(vertices)
+        faces.append(part_faces.astype(np.int64) + offset)
+        normals.append(_file_normals(part))
+        uvs.append(_file_uv(part))
+        key = part_name if part_name not in groups else f"{part_name}.{len(groups)}"
+        groups[key] = np.arange(face_offset, face_offset + len(part_faces))
+        offset += len(vertices)
+        face_offset += len(part_faces)
+
+    normal_data = None
+    if any(n is not None for n in normals):
+        normal_data = np.concatenate([np.full((len(p), 3), np.nan) if n is None else n for p, n in zip(positions, normals)])
+    uv_data = None
+    if all(u is not None for u in uvs):
+        uv_data = np.concatenate(uvs)
+    elif any(u is not None for u in uvs):
+        uv_data = None  # mixed: box-project everything so the density is uniform
+    mesh = build_mesh(
+        np.concatenate(positions), np.concatenate(faces), normals=normal_data, uv=uv_data, groups=groups, name=path.name
+    )
+    if len(parts) > 1:
+        mesh.notes.insert(0, f"{path.name}: concatenated {len(parts)} geometries as groups {', '.join(groups)}")
+    return mesh
+
+
+def _triangle_meshes(loaded):
+    """``[(name, trimesh.Trimesh)]`` with faces, transforms applied."""
+    import trimesh
+
+    if isinstance(loaded, trimesh.Trimesh):
+        return [(loaded.metadata.get("name") or "mesh", loaded)] if len(loaded.faces) else []
+    if isinstance(loaded, trimesh.Scene):
+        out = []
+        try:
+            dumped = loaded.dump(concatenate=False)
+        except Exception:
+            dumped = list(loaded.geometry.values())
+        for geometry in dumped:
+            if isinstance(geometry, trimesh.Trimesh) and len(geometry.faces):
+                name = geometry.metadata.get("name") or geometry.metadata.get("node") or f"part{len(out)}"
+                out.append((str(name), geometry))
+        return out
+    return []
+
+
+def _file_normals(part):
+    """The file's per-vertex normals, or None (trimesh would compute them on access)."""
+    cached = part._cache.cache.get("vertex_normals") if hasattr(part, "_cache") else None
+    if cached is None:
+        return None
+    cached = np.asarray(cached, dtype=np.float64)
+    return cached if cached.shape == part.vertices.shape else None
+
+
+def _file_uv(part):
+    uv = getattr(getattr(part, "visual", None), "uv", None)
+    if uv is None:
+        return None
+    uv = np.asarray(uv, dtype=np.float64)
+    return uv if uv.shape == (len(part.vertices), 2) else None

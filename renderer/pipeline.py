@@ -1,0 +1,341 @@
+"""The GL pipeline: GPU resources for scenes, created lazily and cached, and the passes that draw them.
+
+A :class:`Renderer` owns every GPU object it makes: programs (keyed by stage
+files and defines), mesh buffers and VAOs, atlas and ramp textures,
+framebuffers. It builds only what a scene's :func:`renderer.scene.effects`
+call for: a scene without highlights compiles no specular code and loads no
+specular ramp; an atlas or ramp is generated (hatchgen.presets, disk-cached)
+only when the scene samples it.
+
+Examples
+--------
+>>> from renderer.scene import parse_scene
+>>> r = Renderer()
+>>> image = r.render(parse_scene({"output": {"size": [32, 24], "samples": 0}, "style": {"shader": "basic"}}))
+>>> image.shape, image.dtype.name
+((24, 32, 3), 'uint8')
+>>> r.release()
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from hatchgen.errors import InputError
+from renderer.gpu import programs as gp
+from renderer.gpu import textures as gt
+from renderer.scene import Scene, effects
+
+__all__ = ["Renderer", "render", "camera_setup"]
+
+
+def camera_setup(scene: Scene) -> dict:
+    """Eye, light (vec4: w=0 directional), view-projection matrix and notes, in float64.
+
+    Examples
+    --------
+    >>> from renderer.scene import parse_scene
+    >>> setup = camera_setup(parse_scene({"camera": {"theta": 1.5707963, "phi": 0.0, "r": 5}}))
+    >>> setup["eye"].round(3).tolist(), setup["view_projection"].shape
+    ([5.0, 0.0, 0.0], (4, 4))
+    """
+    from renderer import camera as cam
+
+    theta, phi, r, notes = cam.clamp_orbit(scene.camera.theta, scene.camera.phi, scene.camera.r)
+    eye = np.asarray(cam.orbit_position(theta, phi, r), np.float64)
+    view = cam.look_at(eye, np.zeros(3), np.array([0.0, 1.0, 0.0]))
+    w, h = scene.output.size
+    dist = float(np.linalg.norm(eye))
+    near, far = cam.clip_planes(dist)
+    proj = cam.perspective(scene.camera.fov, w / h, near, far)
+    li = scene.light
+    if li.directional is not None:
+        d = np.asarray(li.directional, np.float64)
+        light = np.append(d / np.linalg.norm(d), 0.0)
+    elif li.position is not None:
+        light = np.append(np.asarray(li.position, np.float64), 1.0)
+    else:
+        lt, lp, lr, lnotes = cam.clamp_orbit(li.theta, li.phi, li.r)
+        notes = list(notes) + [f"light: {n}" for n in lnotes]
+        light = np.append(np.asarray(cam.orbit_position(lt, lp, lr), np.float64), 1.0)
+    return {"eye": eye, "light": light, "view": view, "projection": proj,
+            "view_projection": np.asarray(proj, np.float64) @ np.asarray(view, np.float64), "notes": list(notes)}
+
+
+class Renderer:
+    """Draws scenes; keeps GPU objects between frames.
+
+    Parameters
+    ----------
+    ctx : moderngl.Context, optional
+        Shared context (tests, the viewer); default: a new headless EGL context, owned and released here.
+    """
+
+    def __init__(self, ctx=None):
+        if ctx is None:
+            from renderer.context import create_context
+
+            ctx = create_context()
+            self._owns_ctx = True
+        else:
+            self._owns_ctx = False
+        self.ctx = ctx
+        self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
+        self._textures, self._framebuffers = {}, {}
+        self.notes: list = []
+        self._atlas_override = None
+
+    # -- resources -------------------------------------------------------
+    def mesh(self, scene: Scene):
+        """The scene's :class:`renderer.meshes.Mesh` (cached by source and tessellation)."""
+        from renderer.meshes import load_mesh
+
+        key = (scene.mesh.source, scene.mesh.tessellation)
+        if key not in self._meshes:
+            self._meshes[key] = load_mesh(scene.mesh.source, base_dir=scene.base_dir,
+                                          tessellation=scene.mesh.tessellation)
+        return self._meshes[key]
+
+    def sources(self, scene: Scene, *, fragment: str | None = None, atlas=None) -> tuple:
+        """(vertex, fragment) GLSL the scene's program is built from (composed, not compiled)."""
+        if atlas is not None:
+            self._atlas_override = atlas
+            try:
+                return self.sources(scene, fragment=fragment)
+            finally:
+                self._atlas_override = None
+        fragment = fragment or scene.style.shader
+        features = set(effects(scene))
+        values = {}
+        if fragment == "gbuffer":
+            features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
+        elif "MODE_ARRAY" in features:
+            tones = self._atlas(scene).tones
+            values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
+        return gp.program_sources(fragment, features, values)
+
+    def _program(self, scene: Scene, fragment: str | None = None):
+        vs, fs = self.sources(scene, fragment=fragment)
+        key = (vs, fs)
+        if key not in self._programs:
+            self._programs[key] = gp.build_program(self.ctx, vs, fs)
+        return self._programs[key]
+
+    def _vao(self, program, mesh):
+        mkey = id(mesh)
+        if mkey not in self._buffers:
+            self._buffers[mkey] = (mesh,) + gp.mesh_buffers(self.ctx, mesh)  # keep mesh alive: id stays unique
+        _, vbo, ibo, count = self._buffers[mkey]
+        vkey = (mkey, id(program))
+        if vkey not in self._vaos:
+            self._vaos[vkey] = gp.build_vao(self.ctx, program, vbo, ibo)
+        return self._vaos[vkey], count
+
+    def _atlas(self, scene: Scene):
+        from hatchgen.presets import load_atlas
+
+        if self._atlas_override is not None:
+            return self._atlas_override
+        st = scene.style
+        key = ("atlas", st.atlas, st.atlas_size, st.tones, st.mips, st.atlas_seed)
+        if key not in self._textures:
+            self._textures[key] = load_atlas(st.atlas, size=st.atlas_size, tones=st.tones, mips=st.mips,
+                                             seed=st.atlas_seed)
+        return self._textures[key]
+
+    def _atlas_texture(self, scene: Scene, layout: str):
+        atlas = self._atlas(scene)
+        key = (layout, id(atlas))
+        if key not in self._textures:
+            self._textures[("keep", id(atlas))] = atlas  # keep it alive so its id stays unique
+            upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
+            self._textures[key] = upload(self.ctx, atlas)
+        tex, has_mips = self._textures[key]
+        gt.set_filter(self.ctx, tex, scene.style.filter, has_mips=has_mips)
+        return tex
+
+    def _ramp_texture(self, scene: Scene, kind: str):
+        from hatchgen.presets import load_ramp
+
+        st = scene.style
+        opts = {"width": st.ramp_width, "softness": st.ramp_softness}
+        if kind == "diffuse":
+            opts["bands"] = st.diffuse_bands
+        else:
+            opts["threshold"] = st.specular_threshold if kind == "specular" else st.edge_threshold
+        key = ("ramp", kind, tuple(sorted(opts.items())))
+        if key not in self._textures:
+            self._textures[key] = gt.upload_ramp(self.ctx, load_ramp(kind, **opts))
+        return self._textures[key]
+
+    def _framebuffer(self, size: tuple, samples: int):
+        key = ("color", size, samples)
+        if key not in self._framebuffers:
+            ctx = self.ctx
+            resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)], ctx.depth_renderbuffer(size))
+            draw = resolve
+            if samples > 1:
+                draw = ctx.framebuffer([ctx.renderbuffer(size, 4, samples=samples)],
+                                       ctx.depth_renderbuffer(size, samples=samples))
+            self._framebuffers[key] = (draw, resolve)
+        return self._framebuffers[key]
+
+    # -- passes ----------------------------------------------------------
+    def _bind(self, scene: Scene, program, fragment: str, setup: dict):
+        m, li, st = scene.material, scene.light, scene.style
+        feats = effects(scene)
+        values = {
+            "uViewProjection": setup["view_projection"], "uUvScale": st.uv_scale, "uEye": setup["eye"],
+            "uLightPosition": setup["light"], "uLightColor": li.color, "uShininess": m.shininess,
+            "uKe": m.emissive, "uKa": m.ambient, "uKd": m.diffuse, "uKs": m.specular,
+            "uGlobalAmbient": li.ambient, "uInk": st.ink, "uPaper": st.paper,
+        }
+        for name, value in values.items():
+            gp.set_uniform(program, name, value)
+        if fragment == "gbuffer":
+            return
+        units = []
+        if "MODE_ARRAY" in feats:
+            units.append(("uAtlas", self._atlas_texture(scene, "packed")))
+        if "MODE_SEED" in feats:
+            if self._atlas(scene).tones != 5:
+                raise InputError(f"[style].mode: 'seed' needs a 5-tone atlas, {st.atlas!r} has "
+                                 f"{self._atlas(scene).tones} (allowed: tones = 5, or mode = 'array')")
+            units.append(("uStrip", self._atlas_texture(scene, "strip")))
+        if fragment == "textured" and "CHECKER" not in feats:
+            units.append(("uStrip", self._atlas_texture(scene, "strip")))
+        if fragment == "toon":
+            units.append(("uDiffuseRamp", self._ramp_texture(scene, "diffuse")))
+            if "HIGHLIGHTS" in feats:
+                units.append(("uSpecularRamp", self._ramp_texture(scene, "specular")))
+        if "SILHOUETTES" in feats:
+            units.append(("uEdgeRamp", self._ramp_texture(scene, "edge")))
+        for unit, (name, tex) in enumerate(units):
+            if gp.set_uniform(program, name, unit):
+                tex.use(unit)
+
+    def _check_samples(self, scene: Scene) -> int:
+        samples = scene.output.samples if scene.output.samples > 1 else 0
+        if samples > self.ctx.max_samples:
+            raise InputError(f"[output].samples: {samples} exceeds this GL's maximum "
+                             f"(allowed: 0..{self.ctx.max_samples})")
+        return samples
+
+    def draw(self, scene: Scene, *, mesh=None, atlas=None):
+        """Draw the scene into the cached framebuffer (resolved when MSAA) and return that framebuffer.
+
+        ``mesh`` / ``atlas`` (a :class:`hatchgen.atlas.Atlas`) replace the scene's own when given.
+        No readback: benchmarks time this, bounded by ``ctx.finish()``.
+        """
+        self._atlas_override = atlas
+        try:
+            return self._draw(scene, mesh)
+        finally:
+            self._atlas_override = None
+
+    def _draw(self, scene: Scene, mesh):
+        import moderngl
+
+        ctx = self.ctx
+        mesh = mesh if mesh is not None else self.mesh(scene)
+        fragment = scene.style.shader
+        setup = camera_setup(scene)
+        self.notes = list(getattr(mesh, "notes", [])) + setup["notes"]
+        program = self._program(scene)
+        self._bind(scene, program, fragment, setup)
+        vao, count = self._vao(program, mesh)
+        size = tuple(scene.output.size)
+        draw, resolve = self._framebuffer(size, self._check_samples(scene))
+        draw.use()
+        ctx.viewport = (0, 0) + size
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        draw.clear(*scene.output.background, 1.0, depth=1.0)
+        ctx.wireframe = fragment == "wireframe"
+        try:
+            vao.render(moderngl.TRIANGLES, vertices=count)
+        finally:
+            ctx.wireframe = False
+        if draw is not resolve:
+            ctx.copy_framebuffer(resolve, draw)
+        return resolve
+
+    def render(self, scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
+        """The frame as an (H, W, 3) uint8 array, row 0 at the top."""
+        fbo = self.draw(scene, mesh=mesh, atlas=atlas)
+        w, h = scene.output.size
+        data = fbo.read(viewport=(0, 0, w, h), components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
+
+    def gbuffer(self, scene: Scene, *, mesh=None) -> dict:
+        """Float G-buffer rendered by GL (no MSAA), row 0 at the top.
+
+        Returns ``position`` (H,W,3) world, ``normal`` (H,W,3) the final unit N (flipped toward the
+        viewer), ``uv`` (H,W,2) = mesh uv x ``[style].uv_scale``, ``lighting`` and ``spec`` (H,W)
+        float32 (per fragment, with highlights), ``mask`` (H,W) bool, plus ``eye`` and ``light`` (vec4).
+        """
+        import moderngl
+
+        ctx = self.ctx
+        mesh = mesh if mesh is not None else self.mesh(scene)
+        setup = camera_setup(scene)
+        program = self._program(scene, "gbuffer")
+        self._bind(scene, program, "gbuffer", setup)
+        vao, count = self._vao(program, mesh)
+        size = tuple(scene.output.size)
+        key = ("gbuffer", size)
+        if key not in self._framebuffers:
+            self._framebuffers[key] = ctx.framebuffer([ctx.texture(size, 4, dtype="f4") for _ in range(3)],
+                                                      ctx.depth_renderbuffer(size))
+        fbo = self._framebuffers[key]
+        fbo.use()
+        ctx.viewport = (0, 0) + size
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        vao.render(moderngl.TRIANGLES, vertices=count)
+        w, h = size
+        planes = [np.frombuffer(fbo.read(components=4, attachment=i, dtype="f4"), np.float32).reshape(h, w, 4)[::-1]
+                  for i in range(3)]
+        return {"position": planes[0][..., :3].copy(), "mask": planes[0][..., 3] > 0.5,
+                "normal": planes[1][..., :3].copy(), "uv": planes[2][..., :2].copy(),
+                "lighting": planes[2][..., 2].copy(), "spec": planes[2][..., 3].copy(),
+                "eye": setup["eye"], "light": setup["light"]}
+
+    def release(self):
+        """Release every GPU object (and the context if this renderer created it)."""
+        for vao in self._vaos.values():
+            vao.release()
+        for _, vbo, ibo, _ in self._buffers.values():
+            vbo.release()
+            ibo.release()
+        for prog in self._programs.values():
+            prog.release()
+        for value in self._textures.values():
+            tex = value[0] if isinstance(value, tuple) else value
+            if hasattr(tex, "release"):
+                tex.release()
+        fbos = {}
+        if self._framebuffers and not self._owns_ctx:
+            self.ctx.detect_framebuffer(0).use()  # releasing the bound framebuffer breaks moderngl's next use()
+        for value in self._framebuffers.values():
+            for fbo in (value if isinstance(value, tuple) else (value,)):
+                fbos[id(fbo)] = fbo
+        for fbo in fbos.values():
+            if True:
+                for att in list(fbo.color_attachments) + [fbo.depth_attachment]:
+                    if att is not None:
+                        att.release()
+                fbo.release()
+        self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
+        self._textures, self._framebuffers = {}, {}
+        if self._owns_ctx:
+            self.ctx.release()
+
+
+def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
+    """Render one scene with a temporary :class:`Renderer` (convenience; reuse a Renderer for many frames)."""
+    r = Renderer()
+    try:
+        return r.render(scene, mesh=mesh, atlas=atlas)
+    finally:
+        r.release()

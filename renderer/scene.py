@@ -1,0 +1,402 @@
+"""Scenes: TOML files -> validated, frozen dataclasses; effects(scene) -> the features to build.
+
+Every key has a default, so an empty file (or no file) is the teapot in
+pen-and-ink array mode. Bad values raise :class:`~hatchgen.errors.InputError`
+naming ``[section].key``, the value and what is allowed; an unknown key gets
+the closest valid key as a suggestion. Paths (``[mesh].source``,
+``[style].atlas`` when it ends in ``.json``) resolve relative to the scene file.
+
+Examples
+--------
+>>> s = parse_scene({})
+>>> s.mesh.source, s.style.shader, s.style.mode, s.output.size
+('teapot', 'penink', 'array', (1024, 1024))
+>>> sorted(effects(s))  # doctest: +NORMALIZE_WHITESPACE
+['BLEND', 'FRAGMENT_LIGHTING', 'HIGHLIGHTS', 'MIPMAP', 'MODE_ARRAY', 'MSAA', 'SHADER_PENINK', 'SILHOUETTES']
+>>> sorted(effects(s.replace(**{"style.shader": "basic", "style.highlights": False, "output.samples": 0})))
+['FRAGMENT_LIGHTING', 'SHADER_BASIC']
+"""
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import numbers
+from dataclasses import dataclass
+from pathlib import Path
+
+from hatchgen.errors import InputError
+
+__all__ = ["Scene", "load_scene", "parse_scene", "effects", "SHADERS", "MODES", "FILTERS", "BUILTIN_MESHES",
+           "ATLAS_PRESETS"]
+
+SHADERS = ("basic", "toon", "penink", "wireframe", "textured")
+MODES = ("seed", "array")
+LIGHTING = ("vertex", "fragment")
+FILTERS = ("nearest", "bilinear", "trilinear", "aniso4", "aniso16")
+MIPS = ("strokes", "box", "none")
+TEXTURES = ("atlas", "checker")
+BUILTIN_MESHES = ("teapot", "sphere", "torus")
+ATLAS_PRESETS = ("crosshatch", "stipple", "bricks", "pencil", "comic", "p", "o", "i", "u")
+SAMPLES = (0, 1, 2, 4, 8, 16)
+
+
+@dataclass(frozen=True)
+class MeshSection:
+    source: str = "teapot"          # built-in name or a mesh file path (absolute after loading)
+    tessellation: int = 12          # teapot / primitive subdivision
+
+
+@dataclass(frozen=True)
+class MaterialSection:
+    emissive: tuple = (0.0, 0.0, 0.0)
+    ambient: tuple = (0.1, 0.1, 0.1)
+    diffuse: tuple = (0.8, 0.8, 0.8)
+    specular: tuple = (1.0, 1.0, 1.0)
+    shininess: float = 32.0
+
+
+@dataclass(frozen=True)
+class LightSection:
+    theta: float = 0.8
+    phi: float = 0.5
+    r: float = 10.0
+    position: tuple | None = None       # point light at [x, y, z] (overrides theta/phi/r)
+    directional: tuple | None = None    # light at infinity: direction towards the light
+    color: tuple = (1.0, 1.0, 1.0)
+    ambient: tuple = (1.0, 1.0, 1.0)    # global ambient
+
+
+@dataclass(frozen=True)
+class CameraSection:
+    theta: float = 1.2
+    phi: float = 0.0
+    r: float = 6.0
+    fov: float = 40.0
+
+
+@dataclass(frozen=True)
+class StyleSection:
+    shader: str = "penink"
+    atlas: str = "crosshatch"           # preset name or an atlas .json path
+    mode: str = "array"
+    lighting: str = "fragment"
+    highlights: bool = True
+    silhouettes: bool = True
+    blend: bool = True
+    filter: str = "trilinear"
+    uv_scale: tuple = (1.0, 1.0)        # a number or [u, v] in the file
+    ink: tuple = (0.0, 0.0, 0.0)
+    paper: tuple = (1.0, 1.0, 1.0)
+    tones: int = 5                      # generated atlases
+    atlas_size: int = 512
+    atlas_seed: int = 0
+    mips: str = "strokes"
+    texture: str = "atlas"              # textured shader: atlas strip or checker
+    diffuse_bands: int = 2              # toon ramps
+    specular_threshold: float = 0.5
+    edge_threshold: float = 0.3
+    ramp_softness: float = 0.0
+    ramp_width: int = 256
+
+
+@dataclass(frozen=True)
+class OutputSection:
+    size: tuple = (1024, 1024)
+    samples: int = 4
+    background: tuple = (1.0, 1.0, 1.0)
+
+
+_SECTIONS = {
+    "mesh": MeshSection, "material": MaterialSection, "light": LightSection,
+    "camera": CameraSection, "style": StyleSection, "output": OutputSection,
+}
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene. Build with :func:`load_scene` / :func:`parse_scene`; change with :meth:`replace`."""
+
+    mesh: MeshSection = MeshSection()
+    material: MaterialSection = MaterialSection()
+    light: LightSection = LightSection()
+    camera: CameraSection = CameraSection()
+    style: StyleSection = StyleSection()
+    output: OutputSection = OutputSection()
+    base_dir: str = "."
+
+    def to_dict(self) -> dict:
+        """Nested plain dict (TOML-like; None values left out)."""
+        out = {}
+        for name in _SECTIONS:
+            sec = dataclasses.asdict(getattr(self, name))
+            out[name] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in sec.items() if v is not None}
+        return out
+
+    def replace(self, **changes) -> "Scene":
+        """A new validated scene with ``"section.key"`` values replaced.
+
+        Examples
+        --------
+        >>> parse_scene({}).replace(**{"style.shader": "toon", "output.size": [64, 32]}).output.size
+        (64, 32)
+        >>> try:
+        ...     parse_scene({}).replace(**{"style.shadr": "toon"})
+        ... except InputError as exc:
+        ...     print(exc)
+        [style].shadr: unknown key (did you mean 'shader'?)
+        """
+        data = self.to_dict()
+        for dotted, value in changes.items():
+            section, _, key = dotted.partition(".")
+            if section not in _SECTIONS or not key:
+                raise InputError(f"{dotted}: unknown scene key (allowed: section.key with section in {', '.join(_SECTIONS)})")
+            if key in ("position", "directional") and section == "light" and value is not None:
+                data["light"].pop("position", None)
+                data["light"].pop("directional", None)
+            if value is None:
+                data[section].pop(key, None)
+            else:
+                data[section][key] = value
+        return parse_scene(data, base_dir=self.base_dir, resolved=True)
+
+
+def _fail(where, value, problem, allowed):
+    raise InputError(f"{where}: {value!r} {problem} (allowed: {allowed})")
+
+
+def _number(where, value, lo=-math.inf, hi=math.inf, *, lo_open=False):
+    if not isinstance(value, numbers.Real) or isinstance(value, bool) or not math.isfinite(float(value)):
+        _fail(where, value, "is not a finite number", f"a number in [{lo}, {hi}]")
+    v = float(value)
+    if v < lo or v > hi or (lo_open and v == lo):
+        _fail(where, value, "is out of range", f"{'(' if lo_open else '['}{lo}, {hi}]")
+    return v
+
+
+def _integer(where, value, lo, hi):
+    if not isinstance(value, numbers.Integral) or isinstance(value, bool):
+        _fail(where, value, "is not an integer", f"{lo}..{hi}")
+    if not lo <= int(value) <= hi:
+        _fail(where, value, "is out of range", f"{lo}..{hi}")
+    return int(value)
+
+
+def _vector(where, value, lo=0.0, hi=math.inf, n=3):
+    if not isinstance(value, (list, tuple)) or len(value) != n:
+        _fail(where, value, f"is not a list of {n} numbers", f"[{', '.join(['x'] * n)}] with each in [{lo}, {hi}]")
+    return tuple(_number(where, v, lo, hi) for v in value)
+
+
+def _choice(where, value, allowed):
+    if not isinstance(value, str) or value not in allowed:
+        _fail(where, value, "is not a valid choice", ", ".join(allowed))
+    return value
+
+
+def _boolean(where, value):
+    if not isinstance(value, bool):
+        _fail(where, value, "is not a boolean", "true, false")
+    return value
+
+
+_MESH_SUFFIXES = (".obj", ".ply", ".stl", ".glb", ".gltf", ".off")
+
+
+def _resolve(path: str, base_dir: Path) -> str:
+    p = Path(path).expanduser()
+    return str(p if p.is_absolute() else (base_dir / p).resolve())
+
+
+def _check_section(name, raw, cls):
+    if not isinstance(raw, dict):
+        _fail(f"[{name}]", raw, "is not a table", f"[{name}] with keys {', '.join(f.name for f in dataclasses.fields(cls))}")
+    keys = [f.name for f in dataclasses.fields(cls)]
+    for key in raw:
+        if key not in keys:
+            close = difflib.get_close_matches(key, keys, n=1, cutoff=0.5)
+            hint = f"did you mean {close[0]!r}?" if close else f"allowed: {', '.join(keys)}"
+            raise InputError(f"[{name}].{key}: unknown key ({hint})")
+
+
+def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = False) -> Scene:
+    """Validate a nested dict (as parsed from TOML) into a :class:`Scene`.
+
+    Parameters
+    ----------
+    data : dict
+        ``{section: {key: value}}``; missing sections and keys take their defaults.
+    base_dir : path
+        Directory relative paths resolve against (the scene file's directory).
+    resolved : bool
+        Paths in ``data`` are already absolute (used by :meth:`Scene.replace`).
+    """
+    base = Path(base_dir).resolve()
+    for name in data:
+        if name not in _SECTIONS:
+            close = difflib.get_close_matches(name, list(_SECTIONS), n=1, cutoff=0.5)
+            hint = f"did you mean [{close[0]}]?" if close else f"allowed: {', '.join(_SECTIONS)}"
+            raise InputError(f"[{name}]: unknown section ({hint})")
+    raw = {name: data.get(name, {}) for name in _SECTIONS}
+    for name, cls in _SECTIONS.items():
+        _check_section(name, raw[name], cls)
+    m, mat, li, cam, st, out = (raw[k] for k in _SECTIONS)
+    d = {k: cls() for k, cls in _SECTIONS.items()}
+
+    source = m.get("source", d["mesh"].source)
+    if not isinstance(source, str) or not source:
+        _fail("[mesh].source", source, "is not a mesh name or path", f"{', '.join(BUILTIN_MESHES)} or a mesh file path")
+    if source not in BUILTIN_MESHES:
+        if not source.lower().endswith(_MESH_SUFFIXES) and not Path(source).suffix:
+            _fail("[mesh].source", source, "is not a built-in mesh or a mesh file",
+                  f"{', '.join(BUILTIN_MESHES)} or a path ending in {', '.join(_MESH_SUFFIXES)}")
+        source = source if resolved else _resolve(source, base)
+        if not Path(source).is_file():
+            _fail("[mesh].source", source, "does not exist", "an existing mesh file, relative to the scene file")
+    mesh = MeshSection(source=source, tessellation=_integer("[mesh].tessellation", m.get("tessellation", d["mesh"].tessellation), 1, 64))
+
+    material = MaterialSection(
+        **{k: _vector(f"[material].{k}", mat.get(k, getattr(d["material"], k)), 0.0, 16.0)
+           for k in ("emissive", "ambient", "diffuse", "specular")},
+        shininess=_number("[material].shininess", mat.get("shininess", d["material"].shininess), 0.0, 1e5),
+    )
+
+    if "position" in li and "directional" in li:
+        raise InputError("[light].position / [light].directional: both given (allowed: one of them, or theta/phi/r)")
+    directional = None
+    if "directional" in li:
+        directional = _vector("[light].directional", li["directional"], -1e6, 1e6)
+        if sum(v * v for v in directional) <= 1e-24:
+            _fail("[light].directional", li["directional"], "has zero length", "a non-zero direction towards the light")
+    light = LightSection(
+        theta=_number("[light].theta", li.get("theta", d["light"].theta), -1e3, 1e3),
+        phi=_number("[light].phi", li.get("phi", d["light"].phi), -1e3, 1e3),
+        r=_number("[light].r", li.get("r", d["light"].r), -1e6, 1e6),
+        position=_vector("[light].position", li["position"], -1e6, 1e6) if "position" in li else None,
+        directional=directional,
+        color=_vector("[light].color", li.get("color", d["light"].color), 0.0, 16.0),
+        ambient=_vector("[light].ambient", li.get("ambient", d["light"].ambient), 0.0, 16.0),
+    )
+
+    camera = CameraSection(
+        theta=_number("[camera].theta", cam.get("theta", d["camera"].theta), -1e3, 1e3),
+        phi=_number("[camera].phi", cam.get("phi", d["camera"].phi), -1e3, 1e3),
+        r=_number("[camera].r", cam.get("r", d["camera"].r), -1e6, 1e6),
+        fov=_number("[camera].fov", cam.get("fov", d["camera"].fov), 1.0, 170.0),
+    )
+
+    sd = d["style"]
+    atlas = st.get("atlas", sd.atlas)
+    if not isinstance(atlas, str) or not atlas:
+        _fail("[style].atlas", atlas, "is not an atlas name or path", f"{', '.join(ATLAS_PRESETS)} or an atlas .json path")
+    if atlas.endswith(".json"):
+        atlas = atlas if resolved else _resolve(atlas, base)
+        if not Path(atlas).is_file():
+            _fail("[style].atlas", atlas, "does not exist", "an existing atlas .json, relative to the scene file")
+    elif atlas not in ATLAS_PRESETS:
+        _fail("[style].atlas", atlas, "is not a known atlas", f"{', '.join(ATLAS_PRESETS)} or an atlas .json path")
+    uv = st.get("uv_scale", sd.uv_scale)
+    uv = (uv, uv) if isinstance(uv, numbers.Real) and not isinstance(uv, bool) else uv
+    uv_scale = _vector("[style].uv_scale", uv, 1e-6, 1e6, n=2)
+    if min(uv_scale) <= 0:
+        _fail("[style].uv_scale", uv, "is not positive", "a number or [u, v] in (0, 1e6]")
+    size = _integer("[style].atlas_size", st.get("atlas_size", sd.atlas_size), 4, 4096)
+    if size & (size - 1):
+        _fail("[style].atlas_size", size, "is not a power of two", "4, 8, ..., 4096")
+    style = StyleSection(
+        shader=_choice("[style].shader", st.get("shader", sd.shader), SHADERS),
+        atlas=atlas,
+        mode=_choice("[style].mode", st.get("mode", sd.mode), MODES),
+        lighting=_choice("[style].lighting", st.get("lighting", sd.lighting), LIGHTING),
+        highlights=_boolean("[style].highlights", st.get("highlights", sd.highlights)),
+        silhouettes=_boolean("[style].silhouettes", st.get("silhouettes", sd.silhouettes)),
+        blend=_boolean("[style].blend", st.get("blend", sd.blend)),
+        filter=_choice("[style].filter", st.get("filter", sd.filter), FILTERS),
+        uv_scale=uv_scale,
+        ink=_vector("[style].ink", st.get("ink", sd.ink), 0.0, 1.0),
+        paper=_vector("[style].paper", st.get("paper", sd.paper), 0.0, 1.0),
+        tones=_integer("[style].tones", st.get("tones", sd.tones), 2, 16),
+        atlas_size=size,
+        atlas_seed=_integer("[style].atlas_seed", st.get("atlas_seed", sd.atlas_seed), 0, 2**32 - 1),
+        mips=_choice("[style].mips", st.get("mips", sd.mips), MIPS),
+        texture=_choice("[style].texture", st.get("texture", sd.texture), TEXTURES),
+        diffuse_bands=_integer("[style].diffuse_bands", st.get("diffuse_bands", sd.diffuse_bands), 1, 256),
+        specular_threshold=_number("[style].specular_threshold", st.get("specular_threshold", sd.specular_threshold), 0.0, 1.0),
+        edge_threshold=_number("[style].edge_threshold", st.get("edge_threshold", sd.edge_threshold), 0.0, 1.0),
+        ramp_softness=_number("[style].ramp_softness", st.get("ramp_softness", sd.ramp_softness), 0.0, 1.0),
+        ramp_width=_integer("[style].ramp_width", st.get("ramp_width", sd.ramp_width), 2, 4096),
+    )
+
+    od = d["output"]
+    size_v = out.get("size", od.size)
+    if not isinstance(size_v, (list, tuple)) or len(size_v) != 2:
+        _fail("[output].size", size_v, "is not [width, height]", "[W, H] with each in 1..8192")
+    output = OutputSection(
+        size=tuple(_integer("[output].size", v, 1, 8192) for v in size_v),
+        samples=_integer("[output].samples", out.get("samples", od.samples), 0, 16),
+        background=_vector("[output].background", out.get("background", od.background), 0.0, 1.0),
+    )
+    if output.samples not in SAMPLES:
+        _fail("[output].samples", output.samples, "is not a sample count", ", ".join(map(str, SAMPLES)))
+    return Scene(mesh=mesh, material=material, light=light, camera=camera, style=style, output=output,
+                 base_dir=str(base))
+
+
+def load_scene(path: str | Path | None = None, *, overrides: dict | None = None) -> Scene:
+    """Read a scene TOML file (``None``: all defaults) and apply ``{"section.key": value}`` overrides.
+
+    Examples
+    --------
+    >>> load_scene(None, overrides={"style.shader": "toon"}).style.shader
+    'toon'
+    """
+    import tomllib
+
+    if path is None:
+        scene = parse_scene({})
+    else:
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise InputError(f"SCENE: '{path}' does not exist (allowed: a .toml scene file)") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(f"SCENE: '{path}' cannot be read ({exc})") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"SCENE: '{path}' is not valid TOML ({exc})") from None
+        scene = parse_scene(data, base_dir=path.resolve().parent)
+    return scene.replace(**overrides) if overrides else scene
+
+
+def effects(scene: Scene) -> frozenset:
+    """The feature names a scene needs (see :data:`renderer.shaderlib.FEATURES`).
+
+    Only these are composed, compiled, uploaded and generated: e.g. no
+    ``HIGHLIGHTS`` means no specular code and no specular ramp.
+    """
+    st = scene.style
+    out = {f"SHADER_{st.shader.upper()}"}
+    lit = st.shader in ("basic", "toon", "penink")
+    if lit:
+        if st.lighting == "fragment":
+            out.add("FRAGMENT_LIGHTING")
+        if st.highlights:
+            out.add("HIGHLIGHTS")
+    if st.shader in ("toon", "penink") and st.silhouettes:
+        out.add("SILHOUETTES")
+    samples_atlas = (st.shader == "penink") or (st.shader == "textured" and st.texture == "atlas")
+    if st.shader == "penink":
+        out.add(f"MODE_{st.mode.upper()}")
+        if st.mode == "array" and st.blend:
+            out.add("BLEND")
+    if st.shader == "textured" and st.texture == "checker":
+        out.add("CHECKER")
+    if samples_atlas and st.filter in ("trilinear", "aniso4", "aniso16"):
+        out.add("MIPMAP")
+        if st.filter.startswith("aniso"):
+            out.add("ANISOTROPY")
+    if scene.output.samples > 1:
+        out.add("MSAA")
+    return frozenset(out)

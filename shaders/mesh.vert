@@ -1,0 +1,42 @@
+#version 330 core
+#include <common>
+in vec3 in_position;
+in vec3 in_normal;
+in vec2 in_texcoord_0;
+uniform mat4 uViewProjection;
+uniform vec2 uUvScale;
+out vec3 vPosition;
+out vec3 vNormal;
+out vec2 vUv;
+
+#if !defined FRAGMENT_LIGHTING && (defined SHADER_BASIC || defined SHADER_TOON || defined SHADER_PENINK)
+#define VERTEX_LIGHTING
+#include <lighting_pars>
+#endif
+#if defined VERTEX_LIGHTING && defined SHADER_BASIC
+#include <basic_pars>
+out vec3 vColor;
+#elif defined VERTEX_LIGHTING
+out vec4 vTerms;
+#endif
+
+void main() {
+    vPosition = in_position;
+    vNormal = in_normal;
+    vUv = in_texcoord_0 * uUvScale;
+    gl_Position = uViewProjection * vec4(in_position, 1.0);
+#ifdef VERTEX_LIGHTING
+    // no face normal per vertex: a zero normal falls back to the view direction
+    Surface s = surface_at(in_position, in_normal, safe_normalize(uEye - in_position, vec3(0.0, 1.0, 0.0)));
+#ifdef SHADER_BASIC
+    vColor = basic_color(s);
+#else
+    float d = max(s.NdotL, 0.0);
+#ifdef HIGHLIGHTS
+    vTerms = vec4(d, tone_lighting(d), s.specTerm, max(s.NdotV, 0.0));
+#else
+    vTerms = vec4(d, tone_lighting(d), 0.0, max(s.NdotV, 0.0));
+#endif
+#endif
+#endif
+}

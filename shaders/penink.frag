@@ -1,0 +1,32 @@
+#version 330 core
+#include <common>
+#include <varyings_fragment>
+#include <lighting_pars>
+#ifdef MODE_ARRAY
+#include <tone_array_pars>
+#endif
+#ifdef MODE_SEED
+#include <tone_seed_pars>
+#endif
+#ifdef SILHOUETTES
+#include <ramp_pars>
+uniform sampler2D uEdgeRamp;
+#endif
+uniform vec3 uInk;
+uniform vec3 uPaper;
+out vec4 fragColor;
+
+void main() {
+#include <terms>
+#ifdef MODE_ARRAY
+#include <tone_array>
+#endif
+#ifdef MODE_SEED
+#include <tone_seed>
+#endif
+    vec3 color = mix(uInk, uPaper, intensity);
+#ifdef SILHOUETTES
+    color *= ramp_at(uEdgeRamp, viewTerm);
+#endif
+    fragColor = vec4(color, 1.0);
+}
