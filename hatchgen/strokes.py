@@ -28,6 +28,9 @@ LINE = 0
 DOT = 1
 _SHIFT = 8  # fractional bits of the fixed-point vertices handed to OpenCV
 _PAD = 4  # canvas pad in pixels (see Raster.inner)
+# OpenCV's anti-aliased fill inks about 1.4 px more than a polygon's width (measured:
+# tests/test_strokes.py); outlines are moved in by half of that on each side.
+_INFLATE = 1.4
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,6 +71,8 @@ class Strokes:
         return self.widths.shape[0]
 
     def __getitem__(self, index) -> "Strokes":
+        if isinstance(index, (int, np.integer)):
+            index = slice(index, index + 1 if index != -1 else None)
         return Strokes(points=self.points[index], widths=self.widths[index], kind=self.kind[index])
 
     def nominal_area(self) -> np.ndarray:
@@ -107,12 +112,13 @@ def concat(parts) -> Strokes:
     )
 
 
-def outlines(strokes: Strokes, side: float, *, min_width: float = 1.0) -> np.ndarray:
+def outlines(strokes: Strokes, side: float, *, min_width: float = 1.0, shrink: float = 0.0) -> np.ndarray:
     """Polygon outline of every stroke in pixel units of a tile of ``side`` pixels.
 
     Each stroke is first moved by whole tiles so that its first point lies in
     the tile (this does not change the wrapped picture). Widths are clamped to
-    at least ``min_width`` pixels.
+    at least ``min_width`` pixels, then each side is moved in by ``shrink``
+    pixels (keeping at least 0.1 px), to undo a filler's inflation.
 
     Returns
     -------
@@ -127,7 +133,7 @@ def outlines(strokes: Strokes, side: float, *, min_width: float = 1.0) -> np.nda
     """
     pts = strokes.points - np.floor(strokes.points[:, :1, :])
     pts = pts * side
-    hw = 0.5 * np.maximum(strokes.widths * side, min_width)
+    hw = np.maximum(0.5 * np.maximum(strokes.widths * side, min_width) - shrink, 0.1)
     n, m, _ = pts.shape
     if n == 0:
         return np.zeros((0, 2 * m, 2))
@@ -172,7 +178,7 @@ class Raster:
 
     def __init__(self, strokes: Strokes, side: int, *, supersample: int = 1, min_width: float = 1.0):
         self.side = int(side) * int(supersample)
-        poly = outlines(strokes, side, min_width=min_width) * supersample
+        poly = outlines(strokes, self.side, min_width=min_width * supersample, shrink=_INFLATE / 2)
         n = poly.shape[0]
         s = float(self.side)
         lo = poly.min(axis=1)

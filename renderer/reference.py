@@ -39,6 +39,7 @@ __all__ = [
     "seed_strip_u",
     "SEED_THRESHOLDS",
     "seed_band_margin",
+    "penink_band_margin",
     "ramp_lookup",
     "shade_toon",
 ]
@@ -309,6 +310,24 @@ def seed_band_margin(light_level, spec, *, highlights=True):
     if highlights:
         margin = np.minimum(margin, np.abs(np.asarray(spec, dtype=np.float64) - SEED_HIGHLIGHT))
     return margin
+
+
+def penink_band_margin(p, *, blend=True):
+    """Distance of tone position ``p`` to where the chosen tone index changes.
+
+    blend off: the nearest tone flips at half-integers; blend on: ``floor(p)``
+    changes at integers (the blended colour is continuous there). GL computes
+    ``p`` in float32, so pixels with a margin below ~1e-6·(T−1) may differ.
+
+    >>> penink_band_margin(np.array([1.5, 2.25]), blend=False).tolist()
+    [0.0, 0.25]
+    >>> penink_band_margin(np.array([1.0, 2.25])).tolist()
+    [0.0, 0.25]
+    """
+    p = np.asarray(p, dtype=np.float64)
+    shifted = p if blend else p + 0.5
+    fraction = shifted - np.floor(shifted)
+    return np.minimum(fraction, 1.0 - fraction)
 
 
 def ramp_lookup(ramp, x):

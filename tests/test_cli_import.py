@@ -124,6 +124,23 @@ def test_unreadable_file_is_named(tmp_path, capsys):
     assert rc == 2 and "locked.png" in err and "not readable" in err and not (tmp_path / "out").exists()
 
 
+def test_permission_denied_is_named_even_as_root(tmp_path, capsys, monkeypatch):
+    import PIL.Image
+
+    real_open = PIL.Image.open
+
+    def deny(path, *a, **k):
+        if Path(path).name == "tone1.png":
+            raise PermissionError(13, "Permission denied", str(path))
+        return real_open(path, *a, **k)
+
+    monkeypatch.setattr(PIL.Image, "open", deny)
+    src = _tones(tmp_path)
+    rc, out, err = _run(capsys, src, "--name", "x", "--out", tmp_path / "out")
+    assert rc == 2 and "tone1.png: file is not readable" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_failed_import_leaves_existing_outputs_untouched(tmp_path, capsys):
     src = _tones(tmp_path)
     out_dir = tmp_path / "out"

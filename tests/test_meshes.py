@@ -64,7 +64,7 @@ def test_mesh_rejects_bad_shapes():
 @pytest.mark.parametrize("offset", [1e4, 1e5, 1e6])
 def test_uv_far_from_origin_reduced_per_chart(offset):
     """uv near 1e6 cast straight to float32 is quantized to 1/16 (1e6 needs 20 of float32's 24 bits): a stroke
-    texture of 256 texels per repeat loses all detail (measured error below). Shifting each chart by an integer
+    texture of 256 texels per repeat loses all detail (error up to 0.031 of a repeat = 8 texels). Shifting each chart by an integer
     in float64 keeps the error at float32 rounding of numbers in [0, 2) (~1e-7), and REPEAT makes it identical."""
     base = quad(half_size=1.0, repeats=1.0)
     second = quad(half_size=1.0, repeats=1.0)
@@ -72,13 +72,14 @@ def test_uv_far_from_origin_reduced_per_chart(offset):
     uv = np.vstack([base.uv + offset + 0.123456789, second.uv - offset - 0.5])
     faces = np.vstack([base.faces, second.faces + 4])
     mesh = Mesh(positions, np.vstack([base.normals, second.normals]), uv, faces)
-    naive_error = np.abs(uv.astype(np.float32).astype(np.float64) - uv)
-    naive_error = np.abs((naive_error + 0.5) % 1.0 - 0.5).max()  # error modulo 1 (what REPEAT sees)
+    dense = offset + np.linspace(0.0, 1.0, 4097)  # uv values inside one repeat near the offset
+    naive_error = np.abs(dense.astype(np.float32).astype(np.float64) - dense).max()
+    half_ulp = 2.0 ** (np.floor(np.log2(offset)) - 24)  # 2.4e-4 at 1e4, 3.1e-2 at 1e6
     reduced = mesh.vertex_array()[:, 6:].astype(np.float64)
     error = np.abs(((reduced - uv) + 0.5) % 1.0 - 0.5).max()  # equal modulo integers
     assert reduced.min() >= 0.0 and reduced.max() <= 2.0
     assert error < 1.2e-7
-    assert naive_error > 1e-4 * offset / 1e4  # 1e4: ~2.5e-4 .. 1e6: ~0.03
+    assert naive_error > 0.9 * half_ulp  # measured: the float32 cast alone loses this much
     # the shift is an integer per chart
     shift = uv - mesh.uv_for_upload()
     assert np.array_equal(shift, np.round(shift))
@@ -87,7 +88,7 @@ def test_uv_far_from_origin_reduced_per_chart(offset):
 
 def test_reduce_uv_handles_negative_offsets():
     out = reduce_uv(np.array([[-1e6 - 0.75, 3.25], [-1e6 - 0.25, 3.5]]), np.array([0, 0]))
-    assert out.tolist() == [[0.25, 0.0], [0.75, 0.25]]
+    assert out.tolist() == [[0.25, 0.25], [0.75, 0.5]]
 
 
 # ---- build_mesh cleanup -------------------------------------------------------------------------------------
@@ -115,8 +116,9 @@ def test_zero_area_sliver_and_duplicated_vertices(tmp_path):
     vertices = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (2, 0, 0), (3, 0, 0), (1, 0, 0), (0, 1, 0), (0.5, 1e-6, 0)]
     faces = [(0, 1, 2), (0, 0, 1), (0, 3, 4), (5, 3, 6), (0, 1, 7)]
     path = write_obj(tmp_path / "d.obj", vertices, faces)
-    naive = vertex_normals.__wrapped__ if hasattr(vertex_normals, "__wrapped__") else None
-    assert naive is None
+    v = np.array(vertices, dtype=float)
+    naive = np.cross(v[3] - v[0], v[4] - v[0])  # the collinear face's normal: its vertices 3, 4 get 0/0
+    assert np.linalg.norm(naive) == 0.0
     mesh = load_mesh(path)
     assert_clean(mesh)
     assert mesh.n_faces == 3  # (0,0,1) and the collinear (0,3,4) dropped; sliver (0,1,7) kept
@@ -158,8 +160,9 @@ def test_missing_and_unknown(tmp_path):
         load_mesh(tmp_path / "nope.obj")
     with pytest.raises(InputError, match="unknown extension"):
         load_mesh(tmp_path / "mesh.fbx")
-    with pytest.raises(InputError, match="does not exist"):
-        load_mesh(tmp_path)  # a folder named like nothing: no extension -> unknown, with extension -> not a file
+    (tmp_path / "folder.obj").mkdir()
+    with pytest.raises(InputError, match="not a file"):
+        load_mesh(tmp_path / "folder.obj")
 
 
 def test_relative_path_uses_base_dir(tmp_path):
@@ -184,9 +187,10 @@ def test_size_limits(tmp_path, monkeypatch):
 
 def test_file_uv_and_normals_kept(tmp_path):
     verts = [(0, 0, 0), (1, 0, 0), (0, 1, 0)]
-    path = write_obj(tmp_path / "t.obj", verts, [(0, 1, 2)], normals=[(0, 0, 1)] * 3,
+    path = write_obj(tmp_path / "t.obj", verts, [(0, 1, 2)], normals=[(0, 0.6, 0.8)] * 3,
                      uvs=[(5.0, 6.0), (5.5, 6.0), (5.0, 6.5)])
     mesh = load_mesh(path)
+    assert np.allclose(mesh.normals, [0, 0.6, 0.8])  # the file's (valid) normals win over computed ones
     assert mesh.uv.tolist() == [[5.0, 6.0], [5.5, 6.0], [5.0, 6.5]]
     assert not any("box projection" in n for n in mesh.notes)
 
@@ -234,9 +238,20 @@ def test_scaled_meshes_normalize_the_same(tmp_path, factor):
     np.testing.assert_allclose(scaled.positions, reference.positions, rtol=0, atol=1e-12)
     np.testing.assert_allclose(scaled.normals, reference.normals, rtol=0, atol=1e-9)
     np.testing.assert_allclose(scaled.uv, reference.uv, rtol=0, atol=1e-12)
+    if factor < 1:
+        a, b, c = (vertices[faces[:, k]] * factor for k in range(3))
+        assert (np.linalg.norm(np.cross(b - a, c - a), axis=1) < 1e-12).all()  # an absolute area test drops all
     naive = (vertices * factor).astype(np.float32)
     naive = (naive - naive.mean(0)) / np.float32(factor)
     assert np.abs(naive - (vertices - vertices.mean(0))).max() > 1e-8
+
+
+def test_vertex_normals_never_zero():
+    """Two faces with opposite winding share vertices: the naive area-weighted sum is exactly 0 -> NaN."""
+    positions = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    faces = np.array([[0, 1, 2], [0, 2, 1]])
+    normals = vertex_normals(positions, faces)
+    assert np.isfinite(normals).all() and np.allclose(np.abs(normals[:, 2]), 1.0)
 
 
 def test_box_uv_splits_vertices_and_keeps_face_order():

@@ -246,3 +246,20 @@ def test_missing_egl_library_gives_actionable_message():
     assert "\n" not in text
     with pytest.raises(GLContextError, match="libGL=/nonexistent/libGL.so.1"):
         create_context(libgl="/nonexistent/libGL.so.1")
+
+
+def test_cli_render_writes_png_and_rejects_bad_input(tmp_path, capsys):
+    from PIL import Image
+
+    from renderer.cli import main
+
+    out = tmp_path / "t.png"
+    rc = main(["render", "--mesh", "sphere", "--shader", "toon", "--size", "48x32", "--samples", "0",
+               "--no-highlights", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 0 and Image.open(out).size == (48, 32)
+    assert "hatchrender: sphere:" in err  # mesh notes go to stderr
+    assert main(["render", "--size", "48by32", "--out", str(tmp_path / "u.png")]) == 2
+    assert "--size: '48by32' is not WxH" in capsys.readouterr().err
+    assert main(["render", "--samples", "3", "--out", str(tmp_path / "v.png")]) == 2
+    assert not (tmp_path / "u.png").exists() and not (tmp_path / "v.png").exists()

@@ -11,6 +11,7 @@ from renderer.camera import orbit_position
 from renderer.reference import (
     Material,
     lighting,
+    penink_band_margin,
     penink_intensity,
     penink_tone_position,
     penink_tones,
@@ -132,6 +133,9 @@ def test_lighting_and_penink_positions():
     assert lo.tolist() == [3, 4] and w.tolist() == [0.0, 0.0]
     intensity = penink_intensity(np.array([0.0, 4.0, 1.5]), np.array([1.0, 0.8, 0.6, 0.4, 0.2]))
     assert np.allclose(intensity, [1.0, 0.2, 0.7])
+    # round(p) flips at half-integers (GLSL floor(p + 0.5)): the margin tells a GL comparison where
+    assert penink_tones(np.array([1.5 - 1e-9, 1.5]), tones=5, blend=False)[0].tolist() == [1, 2]
+    assert penink_band_margin(np.array([1.5 - 1e-9, 1.5]), blend=False).max() < 1e-8
 
 
 def test_seed_tiles_on_thresholds():

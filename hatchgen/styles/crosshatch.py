@@ -19,9 +19,9 @@ from hatchgen.styles import lattice_rank, line_strokes, schedule
 __all__ = ["strokes", "FAMILIES", "WIDTH", "LENGTH"]
 
 # (p, q) normal of each family, nominal coverage where the next family starts.
-FAMILIES = (((1, 1), 0.22), ((1, -1), 0.22), ((0, 1), 0.18), ((1, 0), 0.18))
+FAMILIES = (((1, 1), 0.30), ((1, -1), 0.28), ((0, 1), 0.20), ((1, 0), 0.20))
 LINE_BITS = 8  # 256 lattice lines per family
-WIDTH = 0.0028  # tile units: 1.4 px at 512
+WIDTH = 0.0036  # tile units: 1.8 px at 512
 LENGTH = 0.16  # mean stroke length, tile units
 
 
