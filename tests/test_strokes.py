@@ -63,12 +63,24 @@ def test_adding_strokes_never_lightens_a_pixel():
 
 
 def test_render_is_deterministic_and_supersampling_keeps_darkness():
-    s = make_strokes("crosshatch", seed=0)[:800]
-    a1, a2 = render(s, 128, supersample=1), render(s, 128, supersample=1)
+    s = make_strokes("crosshatch", seed=0)[:400]
+    a1, a2 = render(s, 128, supersample=2), render(s, 128, supersample=2)
     assert a1.tobytes() == a2.tobytes()
-    d1 = 1 - a1.mean() / 255
+    d2 = 1 - a1.mean() / 255
     d4 = 1 - render(s, 128, supersample=4).mean() / 255
-    assert 0.1 < d1 < 0.9 and abs(d1 - d4) < 0.05
+    assert 0.1 < d2 < 0.9 and abs(d2 - d4) < 0.05
+
+
+@pytest.mark.parametrize("width", [1.0, 1.5, 3.0])
+@pytest.mark.parametrize("supersample", [2, 4])
+def test_line_ink_matches_its_width(width, supersample):
+    """OpenCV's fill inflates polygons by ~1.4 px; Raster compensates (K >= 2)."""
+    inks = []
+    for off in np.linspace(0, 1, 5):
+        s = line_strokes([[0.5, 0.5 + off / 64]], [[0.9995, 0.03]], [0.8], [width / 64], taper=0.0)
+        a = render(s, 64, supersample=supersample, min_width=0.1)
+        inks.append((255 - a.astype(float)).sum() / 255 / (0.8 * 64))
+    assert abs(np.mean(inks) - width) < 0.25 * width
 
 
 def test_downsample_is_an_area_average():

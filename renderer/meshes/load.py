@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from hatchgen.errors import InputError
-from renderer.meshes.mesh import Mesh, build_mesh
+from renderer.meshes.mesh import build_mesh
 
 __all__ = ["load_mesh", "BUILTIN", "MESH_EXTENSIONS", "MAX_FILE_BYTES", "MAX_FACES"]
 
