@@ -128,8 +128,8 @@ def outlines(strokes: Strokes, side: float, *, min_width: float = 1.0, shrink: f
     --------
     >>> import numpy as np
     >>> s = Strokes(points=[[[0.25, 0.5], [0.75, 0.5]]], widths=[[0.1, 0.1]], kind=[0])
-    >>> outlines(s, 8).round(2).tolist()
-    [[[2.0, 4.4], [6.0, 4.4], [6.0, 3.6], [2.0, 3.6]]]
+    >>> outlines(s, 8).round(2).tolist()  # 0.8 px wide, clamped to min_width 1 px
+    [[[2.0, 4.5], [6.0, 4.5], [6.0, 3.5], [2.0, 3.5]]]
     """
     pts = strokes.points - np.floor(strokes.points[:, :1, :])
     pts = pts * side

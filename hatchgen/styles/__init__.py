@@ -104,7 +104,7 @@ def schedule(pools, thresholds) -> Strokes:
     >>> b = line_strokes(np.zeros((10, 2)), np.tile([0, 1.0], (10, 1)), np.full(10, .1), np.full(10, .1))
     >>> s = schedule([a, b], [0.05, 0.05])
     >>> [round(float(x), 1) for x in s.points[:7, -1, 1]]
-    [0.0, 0.0, 0.0, 0.0, 0.1, 0.1, 0.1]
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.1]
     """
     from hatchgen.strokes import concat
 

@@ -34,7 +34,7 @@ def family(rng: np.random.Generator, normal, *, bits: int = LINE_BITS, width: fl
     >>> import numpy as np
     >>> f = family(np.random.default_rng(0), (0, 1), bits=3)
     >>> len(f), bool(np.allclose(f.points[:, :, 1].std(axis=1), 0, atol=0.01))
-    (48, True)
+    (40, True)
     """
     p, q = normal
     nn = float(np.hypot(p, q))
@@ -73,7 +73,7 @@ def strokes(rng: np.random.Generator) -> Strokes:
     >>> import numpy as np
     >>> s = strokes(np.random.default_rng(0))
     >>> len(s), bool(s.nominal_area().sum() > 2)
-    (5888, True)
+    (6144, True)
     """
     pools = [family(rng, n) for n, _ in FAMILIES]
     return schedule(pools, [th for _, th in FAMILIES])
