@@ -28,6 +28,27 @@ from renderer.scene import Scene, effects
 __all__ = ["Renderer", "render", "camera_setup"]
 
 
+def _make_current(ctx):
+    """Make ``ctx`` current and leave it current (creating another context, e.g. in the CLI, switches).
+
+    moderngl's only make-current is ``Context.__enter__``; its ``__exit__`` would restore the
+    context current at creation time (none, for standalone EGL), so it is deliberately not called.
+    """
+    ctx.__enter__()
+
+
+def _current(method):
+    """Run a GL method with the renderer's context current."""
+    import functools
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        _make_current(self.ctx)
+        return method(self, *args, **kwargs)
+
+    return wrapper
+
+
 def camera_setup(scene: Scene) -> dict:
     """Eye, light (vec4: w=0 directional), view-projection matrix and notes, in float64.
 
@@ -220,6 +241,7 @@ class Renderer:
                              f"(allowed: 0..{self.ctx.max_samples})")
         return samples
 
+    @_current
     def draw(self, scene: Scene, *, mesh=None, atlas=None):
         """Draw the scene into the cached framebuffer (resolved when MSAA) and return that framebuffer.
 
@@ -259,6 +281,7 @@ class Renderer:
             ctx.copy_framebuffer(resolve, draw)
         return resolve
 
+    @_current
     def render(self, scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
         """The frame as an (H, W, 3) uint8 array, row 0 at the top."""
         fbo = self.draw(scene, mesh=mesh, atlas=atlas)
@@ -266,6 +289,7 @@ class Renderer:
         data = fbo.read(viewport=(0, 0, w, h), components=3, alignment=1)
         return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
 
+    @_current
     def gbuffer(self, scene: Scene, *, mesh=None) -> dict:
         """Float G-buffer rendered by GL (no MSAA), row 0 at the top.
 
@@ -303,6 +327,12 @@ class Renderer:
 
     def release(self):
         """Release every GPU object (and the context if this renderer created it)."""
+        _make_current(self.ctx)
+        self._release_objects()
+        if self._owns_ctx:
+            self.ctx.release()
+
+    def _release_objects(self):
         for vao in self._vaos.values():
             vao.release()
         for _, vbo, ibo, _ in self._buffers.values():
@@ -328,8 +358,6 @@ class Renderer:
                 fbo.release()
         self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
         self._textures, self._framebuffers = {}, {}
-        if self._owns_ctx:
-            self.ctx.release()
 
 
 def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
