@@ -30,6 +30,23 @@ CASES = {
 }
 
 
+def golden_atlas(size=128, tones=5):
+    """A fixed numpy hatching atlas (diagonal lines, cross lines from tone 3), so that the renderer's
+    goldens do not change when hatchgen's generator does (hatchgen has its own tests)."""
+    from hatchgen.atlas import Atlas
+    from hatchgen.mips import box_chain
+
+    y, x = np.mgrid[0:size, 0:size]
+    tiles = []
+    for t in range(tones):
+        ink = ((x + y) % 8) < t * 1.6
+        if t >= 3:
+            ink |= ((x - y) % 8) < (t - 2.5) * 2
+        tiles.append(np.where(ink, 0, 255).astype(np.uint8))
+    return Atlas(levels=box_chain(np.stack(tiles)), style="crosshatch", targets=tuple(np.linspace(0, .8, tones)),
+                 mips="box", seed=0, name="golden")
+
+
 @pytest.fixture(scope="module")
 def renderer(gl_session):
     if "llvmpipe" not in gl_session.info["GL_RENDERER"]:
@@ -50,7 +67,7 @@ def test_golden(renderer, gl_ctx, name):
     scene = parse_scene({}).replace(**{
         "output.size": [128, 128], "output.samples": 4, "mesh.tessellation": 6, "camera.r": 3.2,
         "camera.phi": 0.6, "style.atlas_size": 128, "style.uv_scale": 2.0, **CASES[name]})
-    image = renderer.render(scene)
+    image = renderer.render(scene, atlas=golden_atlas())
     path = GOLDEN / f"{name}.png"
     if REGEN or not path.exists():
         if not REGEN:
