@@ -25,11 +25,11 @@ install-test: $(VENV)/.installed-test
 demo: sysdeps install
 	$(BIN)/python -m renderer.demo --out $(OUT)
 
-test: sysdeps install-test
+test: install-test
+	@OPTIONAL_DEBS="xvfb xdotool" sh .ci/sysdeps.sh
 	$(BIN)/python -m pytest -q
 
-view: sysdeps install
-	$(BIN)/python -m pip install -q -e '.[viewer]'
+view: install
 	$(BIN)/hatchrender view
 
 bench: sysdeps install

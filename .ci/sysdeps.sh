@@ -10,7 +10,19 @@ have_lib libEGL_mesa.so.0   || missing="$missing libegl-mesa0"
 have_file /usr/lib/*/dri/swrast_dri.so /usr/lib/dri/swrast_dri.so || missing="$missing libgl1-mesa-dri"
 have_lib libGL.so.1         || missing="$missing libgl1"
 python3 -c "import venv, ensurepip" >/dev/null 2>&1 || missing="$missing python3-venv"
-[ -n "${EXTRA_DEBS:-}" ] && for p in $EXTRA_DEBS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+# Optional packages (Xvfb + xdotool for the window tests): installed when root, else a hint; never fatal.
+optional=""
+for p in ${OPTIONAL_DEBS:-}; do dpkg -s "$p" >/dev/null 2>&1 || optional="$optional $p"; done
+if [ -n "$optional" ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "sysdeps: installing optional:$optional" >&2
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $optional >/dev/null 2>&1 || \
+      { apt-get update -qq >/dev/null 2>&1; DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $optional >/dev/null 2>&1; } || \
+      echo "sysdeps: could not install$optional (window tests will skip)" >&2
+  else
+    echo "sysdeps: optional packages missing:$optional (window tests will skip; as root: apt-get install -y$optional)" >&2
+  fi
+fi
 [ -z "$missing" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
   echo "sysdeps: installing:$missing" >&2

@@ -75,8 +75,8 @@ def camera_setup(scene: Scene) -> dict:
     elif li.position is not None:
         light = np.append(np.asarray(li.position, np.float64), 1.0)
     else:
-        lt, lp, lr, lnotes = cam.clamp_orbit(li.theta, li.phi, li.r)
-        notes = list(notes) + [f"light: {n}" for n in lnotes]
+        lt, lp, lr, lnotes = cam.clamp_orbit(li.theta, li.phi, li.r, name="light")
+        notes = list(notes) + list(lnotes)
         light = np.append(np.asarray(cam.orbit_position(lt, lp, lr), np.float64), 1.0)
     return {"eye": eye, "light": light, "view": view, "projection": proj,
             "view_projection": np.asarray(proj, np.float64) @ np.asarray(view, np.float64), "notes": list(notes)}

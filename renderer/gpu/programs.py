@@ -36,13 +36,14 @@ def build_program(ctx, vertex_source: str, fragment_source: str):
 
 
 def mesh_buffers(ctx, mesh) -> tuple:
-    """Interleaved float32 vertex buffer (position, normal, uv) and uint32 index buffer."""
-    vertices = np.concatenate(
-        [np.asarray(mesh.positions, np.float64), np.asarray(mesh.normals, np.float64), np.asarray(mesh.uv, np.float64)],
-        axis=1,
-    ).astype(np.float32)
-    indices = np.ascontiguousarray(np.asarray(mesh.faces).reshape(-1).astype(np.uint32))
-    return ctx.buffer(np.ascontiguousarray(vertices).tobytes()), ctx.buffer(indices.tobytes()), int(indices.size)
+    """Interleaved float32 vertex buffer (position, normal, uv) and uint32 index buffer.
+
+    Uses :meth:`Mesh.vertex_array`, which shifts each uv chart by an integer in
+    float64 first, so uv far from the origin keeps float32 precision.
+    """
+    vertices = np.ascontiguousarray(mesh.vertex_array(), dtype=np.float32)
+    indices = np.ascontiguousarray(mesh.index_array(), dtype=np.uint32)
+    return ctx.buffer(vertices.tobytes()), ctx.buffer(indices.tobytes()), int(indices.size)
 
 
 def build_vao(ctx, program, vbo, ibo):
