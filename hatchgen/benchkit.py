@@ -42,7 +42,7 @@ from hatchgen.io.atomic import atomic_write_bytes
 __all__ = [
     "BASE_COLUMNS", "MACHINE_COLUMNS", "STAR", "cpu_name", "gpu_name", "machine_info", "pareto_mask",
     "mark_pareto", "format_cell", "csv_text", "write_csv", "markdown_table", "machine_header", "write_text",
-    "plot_pareto",
+    "plot_pareto", "growth_exponent",
 ]
 
 BASE_COLUMNS = ("stage", "shader", "config", "error", "ms", "pareto", "renderer")
@@ -327,3 +327,18 @@ def plot_pareto(path, rows, *, group_key: str | None = None, title: str = "", er
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     return atomic_write_bytes(path, buf.getvalue())
+
+
+def growth_exponent(x, y) -> float:
+    """Least-squares slope of log(y) against log(x): ``y ∝ x**k`` gives ``k``.
+
+    Examples
+    --------
+    >>> round(growth_exponent([1, 2, 4, 8], [3, 12, 48, 192]), 6)
+    2.0
+    """
+    lx = np.log(np.asarray(x, dtype=np.float64))
+    ly = np.log(np.asarray(y, dtype=np.float64))
+    if lx.size < 2 or not (np.isfinite(lx).all() and np.isfinite(ly).all()):
+        raise ValueError("growth_exponent needs >= 2 positive finite points")
+    return float(np.polyfit(lx, ly, 1)[0])

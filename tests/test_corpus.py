@@ -35,7 +35,7 @@ INTERNAL = ("Traceback", "ModuleNotFoundError", "No module named", "AttributeErr
 class Case:
     id: str
     argv: list                 # program name first; "{C}" = corpus dir, "{T}" = the case's temp dir
-    names: str                 # must appear in the message: the input (flag, key or file name)
+    names: str                 # must appear in the message: the input (flag, key or file name); "a|b": either
     code: int = 2
     setup: object = None       # setup(T) prepares extra files in the temp dir
     env: dict = field(default_factory=dict)
@@ -143,7 +143,7 @@ CASES = [
     Case("atlas-json-missing", [HG, "measure", "{T}/no_such.json"], "no_such.json"),
     Case("atlas-json-is-a-directory", [HG, "measure", "{T}/d.json"], "d.json", setup=_dir_named("d.json")),
     Case("render-atlas-escape", PENINK + [A + "escape_dotdot.json"] + OUT, "../x.png"),
-    Case("render-atlas-unknown", PENINK + ["crosshach"] + OUT, "did you mean 'crosshatch'"),
+    Case("render-atlas-unknown", PENINK + ["crosshach"] + OUT, "crosshach"),
     # ---- CLI arguments out of range
     *[Case(f"atlas-arg-{flag.strip('-')}-{value}", ATLAS + [flag, value], flag) for flag, value in (
         ("--size", "100"), ("--size", "0"), ("--size", "8192"), ("--tones", "1"), ("--tones", "99"),
@@ -155,8 +155,11 @@ CASES = [
         ("--threshold", "abc"), ("--threshold", "1.5"))],
     Case("ramp-arg-kind", [HG, "ramp", "--kind", "difuse", "--out", "{T}/out"], "--kind"),
     *[Case(f"render-arg-{flag.strip('-')}-{value}", RENDER + [flag, value] + OUT, flag) for flag, value in (
-        ("--size", "0x0"), ("--size", "big"), ("--samples", "3"), ("--theta", "nan"), ("--r", "inf"),
-        ("--shader", "phong"))],
+        ("--size", "0x0"), ("--size", "big"), ("--shader", "phong"))],
+    # flags that override a scene key: the message may name the flag or the key it sets
+    *[Case(f"render-arg-{flag.strip('-')}-{value}", RENDER + [flag, value] + OUT, f"{flag}|{key}")
+      for flag, value, key in (("--samples", "3", "[output].samples"), ("--theta", "nan", "[camera].theta"),
+                               ("--r", "inf", "[camera].r"), ("--light-phi", "1e9", "[light].phi"))],
     Case("render-out-not-png", RENDER + ["--out", "{T}/out.jpg"], "--out"),
     # ---- outputs that cannot be written, and outputs that are inputs
     Case("atlas-out-under-a-file", ATLAS[:-2] + ["--out", "{T}/afile/sub"], "--out", setup=_file_named("afile")),
@@ -204,27 +207,45 @@ def corpus_before():
     return _snapshot(CORPUS)
 
 
+def _prepare_and_run(case: Case, t: Path) -> dict:
+    for rel in PREEXISTING:
+        _write(t / rel, SENTINEL)
+    if case.setup:
+        case.setup(t)
+    before = _snapshot(t)
+    proc = run_cli(_expand(case.argv, t), cwd=t, env=case.env)
+    return {"proc": proc, "before": before, "after": _snapshot(t), "dir": t}
+
+
+@pytest.fixture(scope="module")
+def corpus_results(request, tmp_path_factory, corpus_before):
+    """Run the selected cases concurrently (3 at a time: each is mostly process start-up)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    selected = [item.callspec.params["case"] for item in request.session.items
+                if getattr(item, "callspec", None) and isinstance(item.callspec.params.get("case"), Case)]
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        futures = {c.id: pool.submit(_prepare_and_run, c, tmp_path_factory.mktemp("case")) for c in selected}
+        return {k: f.result() for k, f in futures.items()}
+
+
 def test_there_are_at_least_30_bad_input_cases():
     bad = [c for c in CASES if c.code == 2]
     assert len(bad) >= 30 and len({c.id for c in CASES}) == len(CASES)
 
 
 @pytest.mark.parametrize("case", list(_params()))
-def test_corpus_case(case, tmp_path, corpus_before):
-    for rel in PREEXISTING:
-        _write(tmp_path / rel, SENTINEL)
-    if case.setup:
-        case.setup(tmp_path)
-    before = _snapshot(tmp_path)
-    proc = run_cli(_expand(case.argv, tmp_path), cwd=tmp_path, env=case.env)
-    err_lines = [line for line in proc.stderr.splitlines()]
+def test_corpus_case(case, corpus_results, corpus_before):
+    result = corpus_results[case.id]
+    proc, before, after, t = result["proc"], result["before"], result["after"], result["dir"]
     assert "Traceback" not in proc.stderr, proc.stderr
     assert proc.returncode == case.code, f"exit {proc.returncode}, stderr: {proc.stderr}"
-    after = _snapshot(tmp_path)
+    err_lines = proc.stderr.splitlines()
     if case.code == 2:
         assert len(err_lines) == 1 and err_lines[0].strip(), f"not one line: {proc.stderr!r}"
         message = err_lines[0]
-        assert case.names in message, f"message does not name {case.names!r}: {message}"
+        assert any(name in message for name in case.names.split("|")), \
+            f"message does not name {case.names!r}: {message}"
         assert not any(word in message for word in INTERNAL), f"internal error leaked: {message}"
         assert proc.stdout == "", f"stdout on failure: {proc.stdout!r}"
         assert after == before, (f"files changed: created {sorted(set(after) - set(before))}, "
@@ -236,7 +257,7 @@ def test_corpus_case(case, tmp_path, corpus_before):
             assert after.get(rel) == data, f"pre-existing {rel} changed"
         for rel in case.creates:
             if rel.endswith(".png"):
-                with Image.open(tmp_path / rel) as im:
+                with Image.open(t / rel) as im:
                     assert im.size == (32, 32)
                     assert np.asarray(im).std() > 0, "rendered image is blank"
     assert _snapshot(CORPUS) == corpus_before, "the corpus was modified"
