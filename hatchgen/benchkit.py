@@ -337,8 +337,10 @@ def growth_exponent(x, y) -> float:
     >>> round(growth_exponent([1, 2, 4, 8], [3, 12, 48, 192]), 6)
     2.0
     """
-    lx = np.log(np.asarray(x, dtype=np.float64))
-    ly = np.log(np.asarray(y, dtype=np.float64))
-    if lx.size < 2 or not (np.isfinite(lx).all() and np.isfinite(ly).all()):
-        raise ValueError("growth_exponent needs >= 2 positive finite points")
+    x = np.asarray(x, dtype=np.float64).ravel()
+    y = np.asarray(y, dtype=np.float64).ravel()
+    if x.size < 2 or x.shape != y.shape or not (np.isfinite(x).all() and np.isfinite(y).all()
+                                                and (x > 0).all() and (y > 0).all()):
+        raise ValueError("growth_exponent needs >= 2 pairs of positive finite values")
+    lx, ly = np.log(x), np.log(y)
     return float(np.polyfit(lx, ly, 1)[0])

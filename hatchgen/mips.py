@@ -41,12 +41,12 @@ def box_chain(level0: np.ndarray) -> tuple:
     """
     level0 = np.asarray(level0, dtype=np.uint8)
     t, n, _ = level0.shape
-    f = level0.astype(np.float64)
     out = [level0]
-    k = 2
-    while k <= n:
-        m = n // k
-        lv = f.reshape(t, m, k, m, k).mean(axis=(2, 4))
-        out.append(np.clip(np.rint(lv), 0, 255).astype(np.uint8))
-        k *= 2
+    # exact integer block sums, each level summed from the previous level's sums: O(n^2) in total
+    sums = level0.astype(np.uint32)  # 255 * 4096^2 < 2^32
+    count = 1
+    while sums.shape[1] > 1:
+        sums = sums[:, 0::2, 0::2] + sums[:, 1::2, 0::2] + sums[:, 0::2, 1::2] + sums[:, 1::2, 1::2]
+        count *= 4
+        out.append(np.clip(np.rint(sums / count), 0, 255).astype(np.uint8))
     return tuple(out)

@@ -332,6 +332,19 @@ class Renderer:
         if self._owns_ctx:
             self.ctx.release()
 
+    def release_framebuffers(self):
+        """Release the cached framebuffers only (the next draw re-creates them at its size; the viewer's resize)."""
+        _make_current(self.ctx)
+        if self._framebuffers and not self._owns_ctx:
+            self.ctx.detect_framebuffer(0).use()  # releasing the bound framebuffer breaks moderngl's next use()
+        fbos = {id(f): f for v in self._framebuffers.values() for f in (v if isinstance(v, tuple) else (v,))}
+        for fbo in fbos.values():
+            for att in list(fbo.color_attachments) + [fbo.depth_attachment]:
+                if att is not None:
+                    att.release()
+            fbo.release()
+        self._framebuffers = {}
+
     def _release_objects(self):
         for vao in self._vaos.values():
             vao.release()

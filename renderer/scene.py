@@ -30,8 +30,13 @@ from hatchgen.errors import InputError
 __all__ = ["Scene", "load_scene", "parse_scene", "effects", "SHADERS", "MODES", "FILTERS", "BUILTIN_MESHES",
            "ATLAS_PRESETS"]
 
-SHADERS = ("basic", "toon", "penink", "wireframe", "textured")
-MODES = ("seed", "array")
+SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch")
+MODES = ("seed", "array", "threshold")
+OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
+DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
+PAPER_TEXTURES = ("none", "grain")
+#: [style] keys that belong to the whole frame, not to one mesh part
+FRAME_STYLE_KEYS = ("outline", "outline_width", "crease_angle", "paper_texture", "paper_strength", "paper_scale")
 LIGHTING = ("vertex", "fragment")
 FILTERS = ("nearest", "bilinear", "trilinear", "aniso4", "aniso16")
 MIPS = ("strokes", "box", "none")
@@ -98,6 +103,32 @@ class StyleSection:
     edge_threshold: float = 0.3
     ramp_softness: float = 0.0
     ramp_width: int = 256
+    outline: str = "ramp"               # ramp | screen | hull | none (silhouettes = false: none)
+    outline_width: float = 2.0          # pixels (screen, hull)
+    crease_angle: float = 60.0          # degrees: normal discontinuities above it are creases (screen, hull)
+    direction: str = "uv"               # uv | surface | screen (penink stroke direction)
+    threshold_softness: float = 1.0     # threshold mode: anti-aliasing width in pixels
+    paper_texture: str = "none"         # none | grain (hatchgen.paper, seeded by atlas_seed)
+    paper_strength: float = 0.12        # grain depth: paper varies in [1 - strength, 1]
+    paper_scale: float = 1.0            # grain texels per pixel
+
+
+@dataclass(frozen=True)
+class GoochSection:
+    """Gooch et al. 1998 cool-to-warm: k_cool = cool + alpha Kd, k_warm = warm + beta Kd."""
+
+    cool: tuple = (0.0, 0.0, 0.55)
+    warm: tuple = (0.3, 0.3, 0.0)
+    alpha: float = 0.25
+    beta: float = 0.5
+
+
+@dataclass(frozen=True)
+class PartSection:
+    """Per-part overrides of [style] and [material] keys: ``(key, value)`` pairs as given in the file."""
+
+    name: str
+    overrides: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -109,7 +140,7 @@ class OutputSection:
 
 _SECTIONS = {
     "mesh": MeshSection, "material": MaterialSection, "light": LightSection,
-    "camera": CameraSection, "style": StyleSection, "output": OutputSection,
+    "camera": CameraSection, "style": StyleSection, "output": OutputSection, "gooch": GoochSection,
 }
 
 
@@ -123,7 +154,27 @@ class Scene:
     camera: CameraSection = CameraSection()
     style: StyleSection = StyleSection()
     output: OutputSection = OutputSection()
+    gooch: GoochSection = GoochSection()
+    parts: tuple = ()                   # PartSection per mesh group named in [parts.<group>]
     base_dir: str = "."
+
+    def part(self, name: str) -> "Scene":
+        """The scene one mesh part is drawn with: [style] and [material] with its overrides, no parts.
+
+        Examples
+        --------
+        >>> s = parse_scene({"parts": {"lid": {"atlas": "stipple", "diffuse": [0.5, 0.5, 0.5]}}})
+        >>> s.part("lid").style.atlas, s.part("lid").material.diffuse, s.part("body").style.atlas
+        ('stipple', (0.5, 0.5, 0.5), 'crosshatch')
+        """
+        data = self.to_dict()
+        data.pop("parts", None)
+        for part in self.parts:
+            if part.name == name:
+                for key, value in part.overrides:
+                    section = "material" if key in _MATERIAL_KEYS else "style"
+                    data[section][key] = list(value) if isinstance(value, tuple) else value
+        return parse_scene(data, base_dir=self.base_dir, resolved=True)
 
     def to_dict(self) -> dict:
         """Nested plain dict (TOML-like; None values left out)."""
@@ -131,6 +182,9 @@ class Scene:
         for name in _SECTIONS:
             sec = dataclasses.asdict(getattr(self, name))
             out[name] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in sec.items() if v is not None}
+        if self.parts:
+            out["parts"] = {p.name: {k: (list(v) if isinstance(v, tuple) else v) for k, v in p.overrides}
+                            for p in self.parts}
         return out
 
     def replace(self, **changes) -> "Scene":
@@ -149,6 +203,9 @@ class Scene:
         data = self.to_dict()
         for dotted, value in changes.items():
             section, _, key = dotted.partition(".")
+            if section == "parts":
+                _replace_part(data, key, value)
+                continue
             if section not in _SECTIONS or not key:
                 raise InputError(f"{dotted}: unknown scene key (allowed: section.key with section in {', '.join(_SECTIONS)})")
             if key in ("position", "directional") and section == "light" and value is not None:
@@ -159,6 +216,59 @@ class Scene:
             else:
                 data[section][key] = value
         return parse_scene(data, base_dir=self.base_dir, resolved=True)
+
+
+_MATERIAL_KEYS = ("emissive", "ambient", "diffuse", "specular", "shininess")
+
+
+def _replace_part(data, key, value):
+    parts = data.setdefault("parts", {})
+    name, _, sub = key.partition(".")
+    if not name:
+        raise InputError("parts: empty part name (allowed: parts.<group> or parts.<group>.<key>)")
+    if not sub:
+        if value is None:
+            parts.pop(name, None)
+        else:
+            parts[name] = dict(value)
+    elif value is None:
+        parts.get(name, {}).pop(sub, None)
+    else:
+        parts.setdefault(name, {})[sub] = value
+
+
+def _parse_parts(raw, data: dict, base: Path, resolved: bool) -> tuple:
+    """Validate [parts.<group>] tables: each key is a [style] or [material] key (frame keys excluded)."""
+    if not isinstance(raw, dict):
+        _fail("[parts]", raw, "is not a table", "[parts.<group>] tables, one per mesh group")
+    style_keys = [f.name for f in dataclasses.fields(StyleSection) if f.name not in FRAME_STYLE_KEYS]
+    allowed = style_keys + list(_MATERIAL_KEYS)
+    out = []
+    for name, table in raw.items():
+        where = f"[parts.{name}]"
+        if not isinstance(table, dict):
+            _fail(where, table, "is not a table", f"{where} with keys from [style] and [material]")
+        for key in table:
+            if key not in allowed:
+                close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
+                hint = f"did you mean {close[0]!r}?" if close else f"allowed: {', '.join(allowed)}"
+                if key in FRAME_STYLE_KEYS:
+                    hint = "a whole-frame key: set it in [style]"
+                raise InputError(f"{where}.{key}: unknown key ({hint})")
+        merged = {k: dict(v) for k, v in data.items() if k in _SECTIONS}
+        for key, value in table.items():
+            merged.setdefault("material" if key in _MATERIAL_KEYS else "style", {})[key] = value
+        try:
+            scene = parse_scene(merged, base_dir=base, resolved=resolved)
+        except InputError as exc:
+            msg = str(exc).replace("[style]", where).replace("[material]", where)
+            raise InputError(msg) from None
+        overrides = []
+        for key in table:  # keep validated (and resolved) values
+            section = scene.material if key in _MATERIAL_KEYS else scene.style
+            overrides.append((key, getattr(section, key)))
+        out.append(PartSection(name=str(name), overrides=tuple(overrides)))
+    return tuple(out)
 
 
 def _fail(where, value, problem, allowed):
@@ -233,14 +343,14 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
     """
     base = Path(base_dir).resolve()
     for name in data:
-        if name not in _SECTIONS:
-            close = difflib.get_close_matches(name, list(_SECTIONS), n=1, cutoff=0.5)
+        if name not in _SECTIONS and name != "parts":
+            close = difflib.get_close_matches(name, list(_SECTIONS) + ["parts"], n=1, cutoff=0.5)
             hint = f"did you mean [{close[0]}]?" if close else f"allowed: {', '.join(_SECTIONS)}"
             raise InputError(f"[{name}]: unknown section ({hint})")
     raw = {name: data.get(name, {}) for name in _SECTIONS}
     for name, cls in _SECTIONS.items():
         _check_section(name, raw[name], cls)
-    m, mat, li, cam, st, out = (raw[k] for k in _SECTIONS)
+    m, mat, li, cam, st, out, gch = (raw[k] for k in _SECTIONS)
     d = {k: cls() for k, cls in _SECTIONS.items()}
 
     source = m.get("source", d["mesh"].source)
@@ -325,6 +435,22 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         edge_threshold=_number("[style].edge_threshold", st.get("edge_threshold", sd.edge_threshold), 0.0, 1.0),
         ramp_softness=_number("[style].ramp_softness", st.get("ramp_softness", sd.ramp_softness), 0.0, 1.0),
         ramp_width=_integer("[style].ramp_width", st.get("ramp_width", sd.ramp_width), 2, 4096),
+        outline=_choice("[style].outline", st.get("outline", sd.outline), OUTLINES),
+        outline_width=_number("[style].outline_width", st.get("outline_width", sd.outline_width), 0.0, 64.0, lo_open=True),
+        crease_angle=_number("[style].crease_angle", st.get("crease_angle", sd.crease_angle), 0.0, 180.0),
+        direction=_choice("[style].direction", st.get("direction", sd.direction), DIRECTIONS),
+        threshold_softness=_number("[style].threshold_softness", st.get("threshold_softness", sd.threshold_softness),
+                                   0.0, 16.0, lo_open=True),
+        paper_texture=_choice("[style].paper_texture", st.get("paper_texture", sd.paper_texture), PAPER_TEXTURES),
+        paper_strength=_number("[style].paper_strength", st.get("paper_strength", sd.paper_strength), 0.0, 1.0),
+        paper_scale=_number("[style].paper_scale", st.get("paper_scale", sd.paper_scale), 0.05, 64.0),
+    )
+    gd = d["gooch"]
+    gooch = GoochSection(
+        cool=_vector("[gooch].cool", gch.get("cool", gd.cool), 0.0, 1.0),
+        warm=_vector("[gooch].warm", gch.get("warm", gd.warm), 0.0, 1.0),
+        alpha=_number("[gooch].alpha", gch.get("alpha", gd.alpha), 0.0, 1.0),
+        beta=_number("[gooch].beta", gch.get("beta", gd.beta), 0.0, 1.0),
     )
 
     od = d["output"]
@@ -338,8 +464,9 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
     )
     if output.samples not in SAMPLES:
         _fail("[output].samples", output.samples, "is not a sample count", ", ".join(map(str, SAMPLES)))
+    parts = _parse_parts(data["parts"], data, base, resolved) if "parts" in data else ()
     return Scene(mesh=mesh, material=material, light=light, camera=camera, style=style, output=output,
-                 base_dir=str(base))
+                 gooch=gooch, parts=parts, base_dir=str(base))
 
 
 def load_scene(path: str | Path | None = None, *, overrides: dict | None = None) -> Scene:
@@ -378,19 +505,28 @@ def effects(scene: Scene) -> frozenset:
     """
     st = scene.style
     out = {f"SHADER_{st.shader.upper()}"}
-    lit = st.shader in ("basic", "toon", "penink")
+    lit = st.shader in ("basic", "toon", "penink", "gooch")
     if lit:
         if st.lighting == "fragment":
             out.add("FRAGMENT_LIGHTING")
         if st.highlights:
             out.add("HIGHLIGHTS")
-    if st.shader in ("toon", "penink") and st.silhouettes:
+    outline = st.outline if st.silhouettes else "none"
+    if st.shader in ("toon", "penink", "gooch") and outline == "ramp":
         out.add("SILHOUETTES")
+    if outline in ("screen", "hull") and st.shader != "wireframe":
+        out.add(f"OUTLINE_{outline.upper()}")
     samples_atlas = (st.shader == "penink") or (st.shader == "textured" and st.texture == "atlas")
     if st.shader == "penink":
         out.add(f"MODE_{st.mode.upper()}")
         if st.mode == "array" and st.blend:
             out.add("BLEND")
+        if st.mode != "seed" and st.direction != "uv":
+            out.add(f"DIRECTION_{st.direction.upper()}")
+    if st.paper_texture == "grain":
+        out.add("PAPER_GRAIN")
+    if scene.parts:
+        out.add("PARTS")
     if st.shader == "textured" and st.texture == "checker":
         out.add("CHECKER")
     if samples_atlas and st.filter in ("trilinear", "aniso4", "aniso16"):

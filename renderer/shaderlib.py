@@ -41,6 +41,15 @@ FEATURES = {
     "MIPMAP": ("state", "trilinear (or anisotropic) minification through the atlas's mip levels"),
     "ANISOTROPY": ("state", "anisotropic filtering (aniso4 / aniso16)"),
     "MSAA": ("state", "multisampled framebuffer, resolved before readback"),
+    # issue 9 (beyond the seed)
+    "SHADER_GOOCH": ("shader", "Gooch cool-to-warm: mix(k_cool, k_warm, (1 + N.L) / 2), [gooch] parameters"),
+    "MODE_THRESHOLD": ("shader", "pen-and-ink: one threshold texture (tone at which each texel inks), AA smoothstep"),
+    "DIRECTION_SURFACE": ("shader", "pen-and-ink: atlas lookup rotated per fragment to follow the light's tangent direction"),
+    "DIRECTION_SCREEN": ("shader", "pen-and-ink: atlas looked up in screen space (fixed stroke direction on the page)"),
+    "OUTLINE_SCREEN": ("state", "second pass: edges from depth and normal discontinuities of a G-buffer-lite target"),
+    "OUTLINE_HULL": ("state", "second pass: inverted hull (front faces culled, pushed along normals) + crease lines"),
+    "PAPER_GRAIN": ("state", "full-frame pass multiplying by hatchgen's procedural paper grain"),
+    "PARTS": ("state", "one draw call per mesh part, each with its own atlas / style / material"),
 }
 SHADER_FEATURES = frozenset(k for k, (kind, _) in FEATURES.items() if kind == "shader")
 

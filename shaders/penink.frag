@@ -8,6 +8,12 @@
 #ifdef MODE_SEED
 #include <tone_seed_pars>
 #endif
+#ifdef MODE_THRESHOLD
+#include <threshold_pars>
+#endif
+#if defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
+#include <direction_pars>
+#endif
 #ifdef SILHOUETTES
 #include <ramp_pars>
 uniform sampler2D uEdgeRamp;
@@ -18,8 +24,14 @@ out vec4 fragColor;
 
 void main() {
 #include <terms>
+#if defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
+    set_direction(vPosition, safe_normalize(vNormal, vec3(0.0, 1.0, 0.0)), vUv);
+#endif
 #ifdef MODE_ARRAY
 #include <tone_array>
+#endif
+#ifdef MODE_THRESHOLD
+#include <threshold>
 #endif
 #ifdef MODE_SEED
 #include <tone_seed>

@@ -179,6 +179,21 @@ CASES = [
 ]
 
 
+_CHARSET = ("renderer/meshes/load.py (mesh loader owner): trimesh decodes non-UTF-8 text with charset_normalizer, "
+            "which is not installed; the message leaks 'ModuleNotFoundError: No module named charset_normalizer'")
+_RENDER_OUT = ("renderer/cli/render.py (renderer CLI owner): --out is only checked for an existing parent after "
+               "rendering; a parent that is a file or not writable gives a traceback (and the mesh notes are "
+               "printed first, so stderr is not one line)")
+#: known product failures, routed to their owners; strict: they fail loudly once fixed
+XFAIL = {
+    "mesh-truncated.stl": _CHARSET, "mesh-garbage.obj": _CHARSET, "mesh-garbage.stl": _CHARSET,
+    "scene-bad_mesh_ref.toml": _CHARSET,
+    "render-out-under-a-file": _RENDER_OUT, "render-out-in-proc": _RENDER_OUT,
+    "render-out-is-an-atlas-level": ("renderer/cli/render.py (renderer CLI owner): --out equal to an input file "
+                                     "(here a level PNG of the --atlas) is not refused; the input is overwritten"),
+}
+
+
 def _snapshot(root: Path) -> dict:
     return {str(p.relative_to(root)): (p.read_bytes() if p.is_file() else None)
             for p in sorted(root.rglob("*"))}
@@ -198,7 +213,8 @@ def _expand(argv, t: Path) -> list:
 
 def _params():
     for case in CASES:
-        marks = [pytest.mark.xfail(strict=True, reason=case.xfail)] if case.xfail else []
+        reason = case.xfail or XFAIL.get(case.id, "")
+        marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
         yield pytest.param(case, id=case.id, marks=marks)
 
 

@@ -1,0 +1,140 @@
+"""``hatchrender bench``: rendering accuracy versus time: CSV + Markdown + Pareto plot."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+__all__ = ["bench", "run_bench", "write_results"]
+
+SWEEP_COLUMNS = ["config", "error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
+TIME_COLUMNS = ["config", "ms", "readback_ms", "total_ms", "fps", "gpu_ms"]
+
+
+def _table(rows, columns) -> str:
+    from hatchgen.benchkit import format_cell
+
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(format_cell(r.get(c)).replace("|", "\\|") for c in columns) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _log(message: str) -> None:
+    print(f"hatchrender bench: {message}", file=sys.stderr, flush=True)
+
+
+def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, frames=None, log=_log) -> dict:
+    """Run the sweep, the done-when figures and (full run) scaling and effect cost; return rows and notes."""
+    from hatchgen.benchkit import growth_exponent, machine_info
+    from renderer import bench as rb
+    from renderer.pipeline import Renderer
+
+    renderer = Renderer()
+    try:
+        info = machine_info(gl_renderer=renderer.ctx.info["GL_RENDERER"])
+        frames = frames or (5 if quick else 9)
+        log(f"{info['renderer']} | CPU {info['cpu']} | GPU {info['gpu']}")
+        scenes = rb.sweep_scenes(quick=quick)
+        rows = rb.run_sweep(renderer, scenes, frames=frames, turntable_frames=4 if quick else 8, info=info, log=log)
+        head_rows, notes = rb.headline(renderer, size=headline_size, frames=frames, peer=peer, log=log)
+        out = {"info": info, "rows": rows, "headline": head_rows, "notes": notes, "quick": quick, "frames": frames}
+        if not quick:
+            log("scaling: triangles")
+            scene = rb.base_scene(size=512, samples=4)
+            tri = rb.triangle_scaling(renderer, scene, frames=3)
+            log("scaling: pixels")
+            pix = rb.pixel_scaling(renderer, scene, frames=3)
+            exps = {"triangles (all)": growth_exponent([r["x"] for r in tri], [r["ms"] for r in tri]),
+                    "triangles (>= 100k)": growth_exponent([r["x"] for r in tri if r["x"] >= 9e4],
+                                                           [r["ms"] for r in tri if r["x"] >= 9e4]),
+                    "pixels (all)": growth_exponent([r["x"] for r in pix], [r["ms"] for r in pix]),
+                    "pixels (>= 1024²)": growth_exponent([r["x"] for r in pix if r["x"] >= 2**20],
+                                                         [r["ms"] for r in pix if r["x"] >= 2**20])}
+            log("effect cost")
+            out.update(scaling=tri + pix, exponents=exps,
+                       effects=rb.effect_cost(renderer, rb.base_scene(size=1024, samples=4), frames=frames))
+        return out
+    finally:
+        renderer.release()
+
+
+def write_results(result: dict, out_dir, *, name: str) -> list:
+    """DIR/<name>.csv, .md, .png (+ _headline.csv, and in a full run _scaling.csv, _effects.csv)."""
+    from hatchgen.benchkit import machine_header, markdown_table, plot_pareto, write_csv, write_text
+    from renderer import bench as rb
+
+    out_dir, info = Path(out_dir), result["info"]
+    machine = {c: info[c] for c in ("renderer", "cpu", "gpu", "date")}
+    paths = [write_csv(out_dir / f"{name}.csv", result["rows"], columns=rb.COLUMNS)]
+    paths.append(write_csv(out_dir / f"{name}_headline.csv", [{**r, **machine} for r in result["headline"]],
+                           columns=["section", *TIME_COLUMNS, "samples", *machine]))
+    mode = "quick" if result["quick"] else "full"
+    notes = [f"{mode} run: medians of {result['frames']} frames after 2 warm-up frames, rounds interleaved; "
+             "teapot (tessellation 12), camera r = 3.2, uv scale 2, crosshatch atlas 512, 5 tones",
+             "error: mean |frame − ground truth| in [0, 1] over covered pixels; ground truth = array mode, blend, "
+             "aniso16, per-fragment lighting, 4x4 supersampled and area-downsampled; ref_error (Phong rows): "
+             "against the float64 reference shading from the G-buffer",
+             f"flicker: excess mean |Δ 8x8-windowed brightness| between frames of a {rb.DEGREES_PER_FRAME:g}°/frame "
+             "turntable, against the ground-truth turntable",
+             "ms: one frame bounded by ctx.finish(); readback_ms: RGB8 glReadPixels timed apart; gpu_ms: GL timer "
+             "query (real GPUs only); ★ = Pareto front (error, ms) within each shader",
+             "the machine may be shared with other processes: timings are noisy"]
+    md = [machine_header(info, title=f"Render benchmark: accuracy versus time ({mode})", notes=notes), "",
+          "## Accuracy versus time", "", markdown_table(result["rows"], columns=SWEEP_COLUMNS), "",
+          "## Done-when figures", "", _table(result["headline"], TIME_COLUMNS), ""]
+    md += [f"- {n}" for n in result["notes"]]
+    if "scaling" in result:
+        sc = [{**r, **machine} for r in result["scaling"]]
+        paths.append(write_csv(out_dir / f"{name}_scaling.csv", sc,
+                               columns=["section", "x", "config", "ms", "readback_ms", "gpu_ms", *machine]))
+        ef = [{**r, **machine} for r in result["effects"]]
+        paths.append(write_csv(out_dir / f"{name}_effects.csv", ef,
+                               columns=["section", "config", "effects", "ms", "vs_all_on", "readback_ms", "gpu_ms",
+                                        *machine]))
+        md += ["", "## Scaling (penink array trilinear blend msaa4; triangles: UV spheres at 512², pixels: teapot)", "",
+               _table(result["scaling"], ["section", "x", "ms", "readback_ms", "gpu_ms"]), "",
+               "Measured growth exponents (least-squares slope of log ms against log x):", ""]
+        md += [f"- {k}: {v:.2f}" for k, v in result["exponents"].items()]
+        md += ["", "## Effect cost (teapot penink 1024², msaa4; one effect off at a time)", "",
+               _table(result["effects"], ["config", "effects", "ms", "vs_all_on", "readback_ms", "gpu_ms"])]
+    paths.append(write_text(out_dir / f"{name}.md", "\n".join(md) + "\n"))
+    title = f"render accuracy vs time ({mode}) | {info['renderer']} | CPU {info['cpu']} | GPU {info['gpu']} | {info['date']}"
+    paths.append(plot_pareto(out_dir / f"{name}.png", result["rows"], group_key="shader", title=title,
+                             ylabel="error (mean |frame − ground truth|)", xlabel="ms per frame (log scale)"))
+    return paths
+
+
+@click.command("bench", context_settings={"help_option_names": ["-h", "--help"]}, epilog="""\b
+Examples:
+  hatchrender bench --quick                 # 21 configurations at 256², about 1-2 min on 2 cores
+  hatchrender bench --out bench/results     # full: sizes to 2048², scaling, effect cost
+  hatchrender bench --quick --no-peer --headline-size 1920x1080
+
+\b
+Writes DIR/render_bench.csv, .md, .png, _headline.csv (+ _scaling.csv, _effects.csv in
+a full run; render_bench_quick.* with --quick) and prints the Markdown table.
+Definitions of error, flicker and time: python -m pydoc renderer.bench""")
+@click.option("--quick", is_flag=True, help="256² sweep and done-when figures only (full adds sizes to 2048², scaling, effects).")
+@click.option("--out", "out_dir", default="bench/results", show_default=True, type=click.Path(file_okay=False),
+              help="Output directory.")
+@click.option("--name", default=None, help="File name stem (default render_bench, or render_bench_quick).")
+@click.option("--headline-size", default="1024x1024", show_default=True, help="WxH of the done-when figures.")
+@click.option("--no-peer", is_flag=True, help="Skip the pyrender peer row.")
+@click.option("--frames", type=click.IntRange(1, 1000), default=None, help="Timed frames per configuration.")
+def bench(quick, out_dir, name, headline_size, no_peer, frames):
+    """Sweep filtering, MSAA, lighting, tone blending, seed/array mode and render size;
+    measure error against a supersampled ground truth, turntable flicker and frame time
+    of each configuration in one run; mark the Pareto front."""
+    from hatchgen.benchkit import markdown_table
+    from renderer.cli.render import parse_size
+
+    size = tuple(parse_size(headline_size))
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
+    result = run_bench(quick=quick, headline_size=size, peer=not no_peer, frames=frames)
+    paths = write_results(result, out_dir, name=name or ("render_bench_quick" if quick else "render_bench"))
+    click.echo(markdown_table(result["rows"], columns=SWEEP_COLUMNS))
+    for note in result["notes"]:
+        click.echo(note)
+    for p in paths:
+        _log(f"wrote {p}")

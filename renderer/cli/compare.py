@@ -1,0 +1,145 @@
+"""``hatchrender compare``: one scene, several atlases (and modes) -> a labelled contact sheet + metrics."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from hatchgen.errors import InputError
+
+__all__ = ["compare", "parse_size_range", "check_out", "load_atlases"]
+
+SIZE_RANGE = (16, 2048)  # the 4x artifact reference must fit GL's 8192 limit of a scene
+
+
+def parse_size_range(text: str, lo: int, hi: int, *, what: str = "--size") -> list:
+    """``"WxH"`` -> [W, H] with each side in ``lo..hi``; InputError otherwise.
+
+    Examples
+    --------
+    >>> parse_size_range("128x64", 16, 2048)
+    [128, 64]
+    >>> parse_size_range("8x8", 16, 2048)
+    Traceback (most recent call last):
+    ...
+    hatchgen.errors.InputError: --size: '8x8' is out of range (allowed: WxH with each side 16..2048)
+    """
+    parts = str(text).lower().split("x")
+    if len(parts) != 2 or not all(p.isdigit() for p in parts):
+        raise InputError(f"{what}: {text!r} is not WxH (allowed: e.g. 512x512, each side {lo}..{hi})")
+    size = [int(p) for p in parts]
+    if not all(lo <= v <= hi for v in size):
+        raise InputError(f"{what}: {text!r} is out of range (allowed: WxH with each side {lo}..{hi})")
+    return size
+
+
+def check_out(path, *, what: str, suffix: str) -> Path:
+    """An output file path whose directory exists and is writable, with the right suffix (else InputError)."""
+    import os
+
+    path = Path(path)
+    if path.suffix.lower() != suffix:
+        raise InputError(f"{what}: {str(path)!r} is not a {suffix} file name (allowed: *{suffix})")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: an existing, writable directory)")
+    if not os.access(parent, os.W_OK | os.X_OK) or path.is_dir() or (path.exists() and not os.access(path, os.W_OK)):
+        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)")
+    return path
+
+
+def load_atlases(specs, scene) -> list:
+    """Load each ``--atlas`` spec (preset, seed key or .json path, relative to the working directory)."""
+    from hatchgen.presets import load_atlas
+
+    st = scene.style
+    out = []
+    for spec in specs:
+        if spec.endswith(".json") or "/" in spec:
+            spec = str(Path(spec).resolve())
+        out.append(load_atlas(spec, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed,
+                              what="--atlas"))
+    return out
+
+
+def _label(entry) -> list:
+    t = entry.get("tone") or {}
+
+    def f(v, d=3):
+        return "-" if v is None or v != v else f"{v:.{d}f}"
+
+    return [f"{entry['atlas']} / {entry['mode']}",
+            f"rho {f(t.get('spearman'))}  rev {f(t.get('reversal'))}  range {f(t.get('tonal_range'), 2)}",
+            f"artifact {f(entry.get('artifact'))}  margin {f(entry['monotonicity_margin'])}  "
+            f"seam {f(entry['seam_ratio'], 2)}"]
+
+
+@click.command("compare")
+@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
+@click.option("--atlas", "atlases", multiple=True, required=True,
+              help="crosshatch | stipple | bricks | pencil | comic | p | o | i | u | an atlas .json (repeat)")
+@click.option("--mode", "modes", multiple=True, type=click.Choice(["seed", "array"]),
+              help="pen-and-ink mode(s) to render (repeat; default: array)")
+@click.option("--size", help="WxH of each frame, 16..2048 (default: 512x512 for the default teapot, "
+                             "else the scene's size)")
+@click.option("--out", required=True, type=click.Path(dir_okay=False), help="contact sheet PNG")
+@click.option("--metrics", type=click.Path(dir_okay=False), help="metrics JSON")
+def compare(scene_file, atlases, modes, size, out, metrics):
+    """Render SCENE_FILE (default: the teapot) with every --atlas (and --mode) into one contact sheet.
+
+    Per frame: the atlas's tone metrics (monotonicity margin, mip drift, nesting loss, seam ratio),
+    its rendered tone curve on the lit sphere (Spearman, largest reversal, tonal range: see
+    'hatchrender tone-curve') and an artifact measure: the mean absolute brightness difference over
+    the object from a 4x-supersampled render of the same scene and atlas (area-downsampled),
+    plus 1 - SSIM. The table goes to stdout, the JSON to --metrics.
+
+    \b
+    Examples:
+      hatchrender compare --atlas crosshatch --atlas stipple --atlas bricks --atlas pencil \\
+          --atlas comic --mode seed --mode array --out out/sheet.png --metrics out/metrics.json
+    """
+    from hatchgen.io.atomic import atomic_write_bytes
+    from renderer.cli.render import write_png
+    from renderer.compare import compare as run_compare
+    from renderer.compare import format_table, metrics_json
+    from renderer.contact import contact_sheet
+    from renderer.scene import load_scene
+
+    out_path = check_out(out, what="--out", suffix=".png")
+    metrics_path = check_out(metrics, what="--metrics", suffix=".json") if metrics else None
+    overrides = {}
+    if size is not None:
+        overrides["output.size"] = parse_size_range(size, *SIZE_RANGE)
+    elif scene_file is None:
+        overrides["output.size"] = [512, 512]
+    scene = load_scene(scene_file, overrides=overrides)
+    if size is None and not all(SIZE_RANGE[0] <= v <= SIZE_RANGE[1] for v in scene.output.size):
+        raise InputError(f"[output].size: {list(scene.output.size)} is out of range for compare "
+                         f"(allowed: each side {SIZE_RANGE[0]}..{SIZE_RANGE[1]}, or pass --size)")
+    modes = tuple(dict.fromkeys(modes)) or ("array",)
+    loaded = load_atlases(atlases, scene)
+    if "seed" in modes:
+        for spec, atlas in zip(atlases, loaded):
+            if atlas.tones != 5:
+                raise InputError(f"--atlas: {spec!r} has {atlas.tones} tones; --mode seed needs 5 "
+                                 "(allowed: 5-tone atlases, or --mode array only)")
+    from renderer.compare import atlas_label
+
+    labels = [atlas_label(a) for a in atlases]
+    entries = run_compare(scene, loaded, modes=modes, labels=labels,
+                          progress=lambda msg: print(f"hatchrender: compare {msg}", file=sys.stderr))
+    w, h = scene.output.size
+    title = (f"{Path(scene_file).name if scene_file else 'default teapot'} {w}x{h}; tone curve on the lit sphere; "
+             f"artifact = mean |frame - 4x supersampled|")
+    sheet = contact_sheet([e["frame"] for e in entries], [_label(e) for e in entries], columns=len(modes),
+                          title=title)
+    meta = {"scene": Path(scene_file).name if scene_file else "default teapot", "size": [w, h],
+            "supersample": 4, "modes": list(modes)}
+    text = metrics_json(entries, meta=meta)
+    write_png(out_path, sheet)
+    if metrics_path is not None:
+        atomic_write_bytes(metrics_path, text.encode("utf-8"))
+    click.echo(format_table(entries))
+    print(f"hatchrender: wrote {out_path} ({sheet.shape[1]}x{sheet.shape[0]})"
+          + (f" and {metrics_path}" if metrics_path else ""), file=sys.stderr)
