@@ -29,6 +29,18 @@ CONFIGS = [
     ("penink array trilinear no-blend", "penink", {"blend": False, "highlights": False}),
     ("penink array aniso16 blend silhouettes", "penink", {"filter": "aniso16", "highlights": False}),
     ("penink seed", "penink", {"mode": "seed"}),
+    # issue 9 (an optional 4th element: other scene sections)
+    ("penink threshold", "penink", {"mode": "threshold", "highlights": False}),
+    ("penink array no-silhouettes", "penink", {"highlights": False, "silhouettes": False}),
+    ("penink array outline screen", "penink", {"highlights": False, "outline": "screen"}),
+    ("penink array outline hull+creases", "penink", {"highlights": False, "outline": "hull"}),
+    ("penink array outline hull (no creases)", "penink", {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
+    ("gooch", "gooch", {}),
+    ("penink array direction surface", "penink", {"highlights": False, "direction": "surface"}),
+    ("penink array direction screen", "penink", {"highlights": False, "direction": "screen"}),
+    ("penink array paper grain", "penink", {"highlights": False, "paper_texture": "grain"}),
+    ("penink multi-atlas parts", "penink", {"highlights": False},
+     {"parts": {"lid": {"atlas": "stipple"}, "spout": {"atlas": "bricks"}, "handle": {"atlas": "bricks"}}}),
 ]
 
 
@@ -86,11 +98,12 @@ def main(argv=None) -> int:
                 "mesh": {"tessellation": args.tessellation},
                 "style": {"atlas_size": args.atlas_size, "uv_scale": 2.0}}
         scenes = []
-        for name, shader, extra in CONFIGS:
+        for name, shader, extra, *more in CONFIGS:
             data = {k: dict(v) for k, v in base.items()}
             data["style"].update(shader=shader, **extra)
+            data.update(*more)
             scenes.append(parse_scene(data))
-        for (name, shader, extra), (draw, read) in zip(CONFIGS, time_frames(renderer, scenes, args.frames)):
+        for (name, shader, *_), (draw, read) in zip(CONFIGS, time_frames(renderer, scenes, args.frames)):
             rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
                          "ms": round(draw, 2), "readback_ms": round(read, 2)})
             print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)

@@ -111,18 +111,18 @@ def turntable(*, frames=1000, size=128, shader="penink", every=25, warmup=0.1, p
                                                     1e3 * samples[-1]["t"] / frames})
 
 
-def atlases(*, count=200, size=128, every=10, warmup=0.1, progress=None) -> dict:
-    """Generate, write, read back and delete ``count`` atlases in this process."""
+def atlases(*, count=200, size=128, every=10, warmup=0.1, styles=("crosshatch", "stipple", "bricks"),
+            progress=None) -> dict:
+    """Generate, write, read back and delete ``count`` atlases in this process (styles in turn)."""
     from hatchgen.io.png_json import read_atlas, write_atlas
     from hatchgen.tam import make_atlas
 
-    styles = ("crosshatch", "stipple", "bricks")
     samples = []
     t0 = time.perf_counter()
     tmp = Path(tempfile.mkdtemp(prefix="hatchgen-longrun-"))
     try:
         for i in range(count):
-            atlas = make_atlas(styles[i % 3], size=size, seed=i)
+            atlas = make_atlas(styles[i % len(styles)], size=size, seed=i)
             out = tmp / f"a{i}"
             path = write_atlas(atlas, out)
             back = read_atlas(path)

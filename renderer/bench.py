@@ -466,9 +466,10 @@ def headline(renderer, *, size=(1024, 1024), frames=7, peer=True, log=None) -> t
     w, h = size
     for samples in (4, 0):
         pen, phong, flat = [r for r in rows if r.get("samples") == samples and not r["config"].startswith("pyrender")]
-        notes.append(f"teapot penink {w}x{h} msaa{samples}: {pen['ms']:.2f} ms ({pen['fps']:.1f} fps) vs flat "
-                     f"{flat['ms']:.2f} ms: ratio {pen['ms'] / flat['ms']:.2f}; vs phong {phong['ms']:.2f} ms: "
-                     f"ratio {pen['ms'] / phong['ms']:.2f}")
+        label = f"teapot penink {w}x{h}" + ("" if samples == 4 else f" msaa{samples}")
+        notes.append(f"{label}: {pen['ms']:.2f} ms ({pen['fps']:.1f} fps) vs flat {flat['ms']:.2f} ms: ratio "
+                     f"{pen['ms'] / flat['ms']:.2f} (msaa{samples}, wall time per frame); vs phong "
+                     f"{phong['ms']:.2f} ms: ratio {pen['ms'] / phong['ms']:.2f}")
         if pen["gpu_ms"] is not None and flat["gpu_ms"] is not None and flat["gpu_ms"] > 0:
             notes[-1] += (f"; GPU timer: penink {pen['gpu_ms']:.3f} ms, flat {flat['gpu_ms']:.3f} ms, "
                           f"ratio {pen['gpu_ms'] / flat['gpu_ms']:.2f}")

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["contact_sheet", "label_height", "LINE_HEIGHT"]
+__all__ = ["contact_sheet", "label_height", "fit_text", "LINE_HEIGHT"]
 
 LINE_HEIGHT = 14  # pixels per label line (the default font is about 11 px tall)
 
@@ -27,6 +27,24 @@ def _font():
     from PIL import ImageFont
 
     return ImageFont.load_default()
+
+
+def fit_text(text: str, width: int, font=None) -> str:
+    """``text`` cut (ending in ``..``) so it fits ``width`` pixels in ``font`` (default font).
+
+    Examples
+    --------
+    >>> fit_text("a short label", 1000)
+    'a short label'
+    >>> fit_text("a rather long label that cannot fit", 60).endswith("..")
+    True
+    """
+    font = font or _font()
+    if font.getlength(text) <= width:
+        return text
+    while text and font.getlength(text + "..") > width:
+        text = text[:-1]
+    return text + ".." if text else ""
 
 
 def label_height(lines: int) -> int:
@@ -59,6 +77,8 @@ def contact_sheet(frames, labels=None, *, columns: int, pad: int = 8, background
     title : str, optional
         One line above the grid.
 
+    Label lines wider than a cell are cut to fit it (ending in ``..``).
+
     Returns
     -------
     (H, W, 3) uint8
@@ -85,12 +105,13 @@ def contact_sheet(frames, labels=None, *, columns: int, pad: int = 8, background
     draw = ImageDraw.Draw(sheet)
     font = _font()
     if title:
-        draw.text((pad, pad), title, fill=(ink,) * 3, font=font)
+        draw.text((pad, pad), fit_text(title, width - 2 * pad, font), fill=(ink,) * 3, font=font)
     for k, (frame, lines) in enumerate(zip(frames, labels)):
         r, c = divmod(k, columns)
         x = pad + c * (cell_w + pad)
         y = pad + title_h + r * (cell_h + text_h + pad)
         sheet.paste(Image.fromarray(np.ascontiguousarray(frame, np.uint8)), (x, y))
         for i, line in enumerate(lines):
-            draw.text((x, y + cell_h + 2 + i * LINE_HEIGHT), str(line), fill=(ink,) * 3, font=font)
+            draw.text((x, y + cell_h + 2 + i * LINE_HEIGHT), fit_text(str(line), cell_w, font), fill=(ink,) * 3,
+                      font=font)
     return np.asarray(sheet).copy()

@@ -22,6 +22,10 @@ SHOTS = {
     "wireframe": {"style.shader": "wireframe"},
     "textured_atlas": {"style.shader": "textured", "style.uv_scale": 1.0},
     "textured_checker": {"style.shader": "textured", "style.texture": "checker"},
+    # issue 9: several atlases on one object (= assets/scenes/multi_atlas_teapot.toml)
+    "penink_multi_atlas": {"parts.lid": {"atlas": "stipple", "uv_scale": [3.0, 3.0]},
+                           "parts.spout": {"atlas": "bricks", "uv_scale": [3.0, 3.0]},
+                           "parts.handle": {"atlas": "bricks", "uv_scale": [3.0, 1.5]}},
 }
 SCENE = Path(__file__).resolve().parents[1] / "assets" / "scenes" / "teapot_penink.toml"
 

@@ -132,7 +132,11 @@ class Renderer:
         elif "MODE_ARRAY" in features:
             tones = self._atlas(scene).tones
             values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
-        return gp.program_sources(fragment, features, values)
+        key = ("sources", fragment, frozenset(features), tuple(sorted(values.items())))
+        cache = self.__dict__.setdefault("_sources_cache", {})
+        if key not in cache:  # composing reads the shader files: once per feature set, not per frame
+            cache[key] = gp.program_sources(fragment, features, values)
+        return cache[key]
 
     def _program(self, scene: Scene, fragment: str | None = None):
         vs, fs = self.sources(scene, fragment=fragment)
@@ -141,10 +145,14 @@ class Renderer:
             self._programs[key] = gp.build_program(self.ctx, vs, fs)
         return self._programs[key]
 
-    def _vao(self, program, mesh):
-        mkey = id(mesh)
+    def _vao(self, program, mesh, order=None):
+        """VAO of ``mesh`` for ``program``; ``order`` (faces grouped by part) gives a reordered index buffer."""
+        mkey = id(mesh) if order is None else ("parts", id(mesh))
         if mkey not in self._buffers:
-            self._buffers[mkey] = (mesh,) + gp.mesh_buffers(self.ctx, mesh)  # keep mesh alive: id stays unique
+            vbo, ibo, count = gp.mesh_buffers(self.ctx, mesh)  # keep mesh alive: id stays unique
+            if order is not None:
+                ibo.write(np.ascontiguousarray(mesh.faces[order].reshape(-1), np.uint32).tobytes())
+            self._buffers[mkey] = (mesh, vbo, ibo, count)
         _, vbo, ibo, count = self._buffers[mkey]
         vkey = (mkey, id(program))
         if vkey not in self._vaos:
@@ -168,8 +176,14 @@ class Renderer:
         key = (layout, id(atlas))
         if key not in self._textures:
             self._textures[("keep", id(atlas))] = atlas  # keep it alive so its id stays unique
-            upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
-            self._textures[key] = upload(self.ctx, atlas)
+            if layout == "threshold":
+                from hatchgen.threshold import threshold_levels
+                from renderer.gpu.threshold import upload_threshold
+
+                self._textures[key] = upload_threshold(self.ctx, threshold_levels(atlas))
+            else:
+                upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
+                self._textures[key] = upload(self.ctx, atlas)
         tex, has_mips = self._textures[key]
         gt.set_filter(self.ctx, tex, scene.style.filter, has_mips=has_mips)
         return tex
@@ -209,6 +223,9 @@ class Renderer:
             "uLightPosition": setup["light"], "uLightColor": li.color, "uShininess": m.shininess,
             "uKe": m.emissive, "uKa": m.ambient, "uKd": m.diffuse, "uKs": m.specular,
             "uGlobalAmbient": li.ambient, "uInk": st.ink, "uPaper": st.paper,
+            "uCool": scene.gooch.cool, "uWarm": scene.gooch.warm, "uAlpha": scene.gooch.alpha,
+            "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
+            "uScreenTile": st.atlas_size / st.uv_scale[0],
         }
         for name, value in values.items():
             gp.set_uniform(program, name, value)
@@ -217,6 +234,8 @@ class Renderer:
         units = []
         if "MODE_ARRAY" in feats:
             units.append(("uAtlas", self._atlas_texture(scene, "packed")))
+        if "MODE_THRESHOLD" in feats:
+            units.append(("uThreshold", self._atlas_texture(scene, "threshold")))
         if "MODE_SEED" in feats:
             if self._atlas(scene).tones != 5:
                 raise InputError(f"[style].mode: 'seed' needs a 5-tone atlas, {st.atlas!r} has "
@@ -259,12 +278,9 @@ class Renderer:
 
         ctx = self.ctx
         mesh = mesh if mesh is not None else self.mesh(scene)
-        fragment = scene.style.shader
         setup = camera_setup(scene)
         self.notes = list(getattr(mesh, "notes", [])) + setup["notes"]
-        program = self._program(scene)
-        self._bind(scene, program, fragment, setup)
-        vao, count = self._vao(program, mesh)
+        order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
         draw, resolve = self._framebuffer(size, self._check_samples(scene))
         draw.use()
@@ -272,14 +288,57 @@ class Renderer:
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
         draw.clear(*scene.output.background, 1.0, depth=1.0)
-        ctx.wireframe = fragment == "wireframe"
-        try:
-            vao.render(moderngl.TRIANGLES, vertices=count)
-        finally:
-            ctx.wireframe = False
-        if draw is not resolve:
-            ctx.copy_framebuffer(resolve, draw)
+        for part_scene, first, count in items:
+            fragment = part_scene.style.shader
+            program = self._program(part_scene)
+            self._bind(part_scene, program, fragment, setup)
+            vao, total = self._vao(program, mesh, order)
+            ctx.wireframe = fragment == "wireframe"
+            try:
+                vao.render(moderngl.TRIANGLES, vertices=total if count is None else count, first=first)
+            finally:
+                ctx.wireframe = False
+        self._frame_passes(scene, mesh, setup, draw, resolve)
         return resolve
+
+    def _draw_items(self, scene: Scene, mesh) -> tuple:
+        """``(face order or None, [(scene, first index, count or None)])``: the base scene, or one per part."""
+        if not scene.parts:
+            return None, [(scene, 0, None)]
+        from pathlib import Path
+
+        from renderer.gpu.parts import part_ranges
+
+        names = [p.name for p in scene.parts]
+        order, ranges = part_ranges(mesh.groups, mesh.n_faces, names, mesh_name=Path(scene.mesh.source).name)
+        scenes = {name: scene.part(name) for name in names}
+        base = scene.part("")
+        return order, [(scenes.get(group, base), first, count) for group, first, count in ranges]
+
+    def _frame_passes(self, scene: Scene, mesh, setup: dict, draw, resolve):
+        """Whole-frame passes the scene asks for: hull outline (before the MSAA resolve), screen edges, paper."""
+        feats = effects(scene)
+        st = scene.style
+        passes = None
+        if feats & {"OUTLINE_HULL", "OUTLINE_SCREEN", "PAPER_GRAIN"}:
+            from renderer.gpu.edges import ExtraPasses
+
+            passes = self._textures.setdefault(("passes",), ExtraPasses(self.ctx))
+        if "OUTLINE_HULL" in feats:
+            passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
+                        height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
+        if draw is not resolve:
+            self.ctx.copy_framebuffer(resolve, draw)
+        if "OUTLINE_SCREEN" in feats:
+            passes.screen_edges(resolve, self._vao, mesh, setup=setup, width_px=st.outline_width,
+                                crease_angle=st.crease_angle, ink=st.ink)
+        if "PAPER_GRAIN" in feats:
+            from hatchgen.paper import make_paper_grain
+
+            key = ("grain", st.atlas_seed)
+            if key not in self._textures:
+                self._textures[key] = make_paper_grain(size=256, seed=st.atlas_seed)
+            passes.paper(resolve, self._textures[key], strength=st.paper_strength, scale=st.paper_scale)
 
     @_current
     def render(self, scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:

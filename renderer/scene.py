@@ -507,7 +507,7 @@ def effects(scene: Scene) -> frozenset:
     out = {f"SHADER_{st.shader.upper()}"}
     lit = st.shader in ("basic", "toon", "penink", "gooch")
     if lit:
-        if st.lighting == "fragment":
+        if st.lighting == "fragment" or st.shader == "gooch":  # gooch needs the signed N.L: per fragment
             out.add("FRAGMENT_LIGHTING")
         if st.highlights:
             out.add("HIGHLIGHTS")

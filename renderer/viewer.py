@@ -131,7 +131,7 @@ class Viewer:
         if command == "quit":
             self._quit = True
         elif command == "help":
-            print(help_text(), file=self.err, flush=True)
+            self._message(help_text())
         elif command == "screenshot":
             self.screenshot()
         return True
@@ -184,7 +184,7 @@ class Viewer:
         try:
             fbo = self.renderer.draw(self.state.scene)
         except InputError as exc:
-            print(f"hatchrender view: {exc}", file=self.err, flush=True)
+            self._message(f"hatchrender view: {exc} (back to the last state that drew)")
             if self._good is None or self._good is self.state:
                 raise
             self.state = self._good
@@ -193,7 +193,7 @@ class Viewer:
         self.ctx.finish()
         self._frame_ms = (time.perf_counter() - start) * 1e3
         for key in presets.GENERATED[generated:]:
-            print(f"hatchrender view: generated {key} (cached on disk)", file=self.err, flush=True)
+            self._message(f"hatchrender view: generated {key} (cached on disk)")
         self._good = self.state
         self._dirty = False
         return True
@@ -225,8 +225,15 @@ class Viewer:
         path = write_png(next_screenshot_path(self.screenshot_dir), np.ascontiguousarray(image))
         self.window.flip()
         print(path, file=self.out, flush=True)
-        print(f"hatchrender view: saved {path}: {self.state.describe(digits=6)}", file=self.err, flush=True)
+        self._message(f"hatchrender view: saved {path}: {self.state.describe(digits=6)}")
         return path
+
+    def _message(self, text: str):
+        """A message line on stderr (on a terminal: after clearing the status line, which comes back next frame)."""
+        if self._tty:
+            self.err.write("\r\x1b[K")
+            self._status_text = ""
+        print(text, file=self.err, flush=True)
 
     def _status(self, *, force: bool = False):
         text = f"{self.state.describe()} | {self._frame_ms:.1f} ms/frame ({1e3 / max(self._frame_ms, 1e-3):.0f} fps)"
@@ -245,7 +252,7 @@ class Viewer:
 
     def run(self):
         """Process events until Esc or the window is closed; returns 0."""
-        print("hatchrender view: press h for help, Esc to quit", file=self.err, flush=True)
+        self._message("hatchrender view: press h for help, Esc to quit")
         try:
             while not self._quit:
                 self.window.dispatch_events()

@@ -6,7 +6,7 @@ control can be tested without a window. Controls follow the seed:
 
 - left drag orbits the camera in θ/φ, right drag moves r, middle drag orbits
   the light, the wheel zooms (r); θ is clamped to [0.01, π − 0.01], φ wrapped
-  to [0, 2π) and r clamped by :func:`renderer.camera.clamp_orbit`;
+  to [0, 2π) and r clamped by :func:`renderer.camera.clamp_orbit` (and to the scene's 1e6);
 - keys ``b t p o i u w f`` pick a style (:data:`STYLE_KEYS`), ``m`` toggles
   seed/array pen-and-ink, ``l`` vertex/fragment lighting; ``s``, ``h`` and
   ``Esc`` are commands for the window (:data:`COMMAND_KEYS`).
@@ -33,7 +33,7 @@ from renderer.camera import clamp_orbit
 from renderer.scene import Scene
 
 __all__ = ["ViewerState", "STYLE_KEYS", "TOGGLE_KEYS", "COMMAND_KEYS", "CONTROLS", "ORBIT_PER_PIXEL",
-           "RADIUS_PER_PIXEL", "ZOOM_PER_CLICK", "help_text", "style_overrides"]
+           "RADIUS_PER_PIXEL", "ZOOM_PER_CLICK", "SCENE_R_MAX", "help_text", "style_overrides"]
 
 #: radians of θ/φ per pixel of a left (camera) or middle (light) drag
 ORBIT_PER_PIXEL = 0.01
@@ -41,6 +41,8 @@ ORBIT_PER_PIXEL = 0.01
 RADIUS_PER_PIXEL = 0.02
 #: factor on r per wheel click away from the viewer (zoom in: r times 0.9 per click)
 ZOOM_PER_CLICK = 0.9
+#: largest r a scene accepts ([camera].r and [light].r are validated in [-1e6, 1e6])
+SCENE_R_MAX = 1e6
 
 #: style keys, as the seed: each sets these scene keys
 STYLE_KEYS = {
@@ -101,6 +103,12 @@ def style_overrides(key: str) -> dict:
     {'style.shader': 'penink', 'style.atlas': 'bricks'}
     """
     return dict(STYLE_KEYS.get(key, {}))
+
+
+def _orbit(theta, phi, r, *, name="camera") -> tuple:
+    """:func:`clamp_orbit`, with r also kept within what a scene accepts (:data:`SCENE_R_MAX`)."""
+    theta, phi, r, _ = clamp_orbit(theta, phi, min(float(r), SCENE_R_MAX), name=name)
+    return theta, phi, r
 
 
 def _polar(vector) -> tuple:
@@ -165,7 +173,7 @@ class ViewerState:
         """
         if button == "left":
             cam = self.scene.camera
-            theta, phi, r, _ = clamp_orbit(cam.theta - dy * ORBIT_PER_PIXEL, cam.phi + dx * ORBIT_PER_PIXEL, cam.r)
+            theta, phi, r = _orbit(cam.theta - dy * ORBIT_PER_PIXEL, cam.phi + dx * ORBIT_PER_PIXEL, cam.r)
             return self._with(**{"camera.theta": theta, "camera.phi": phi, "camera.r": r})
         if button == "right":
             return self._set_radius(self.scene.camera.r - dy * RADIUS_PER_PIXEL)
@@ -191,14 +199,14 @@ class ViewerState:
 
     def _set_radius(self, r: float) -> "ViewerState":
         cam = self.scene.camera
-        theta, phi, r, _ = clamp_orbit(cam.theta, cam.phi, r)
+        theta, phi, r = _orbit(cam.theta, cam.phi, r)
         return self._with(**{"camera.theta": theta, "camera.phi": phi, "camera.r": r})
 
     def _orbit_light(self, dtheta: float, dphi: float) -> "ViewerState":
         li = self.scene.light
         if li.directional is not None:  # a light at infinity stays at infinity: turn its direction
             theta, phi, _ = _polar(li.directional)
-            theta, phi, _, _ = clamp_orbit(theta + dtheta, phi + dphi, 1.0, name="light")
+            theta, phi, _ = _orbit(theta + dtheta, phi + dphi, 1.0, name="light")
             s = math.sin(theta)
             return self._with(**{"light.directional": [s * math.cos(phi), math.cos(theta), s * math.sin(phi)]})
         changes = {}
@@ -207,7 +215,7 @@ class ViewerState:
             changes["light.position"] = None
         else:
             theta, phi, r = li.theta, li.phi, li.r
-        theta, phi, r, _ = clamp_orbit(theta + dtheta, phi + dphi, r, name="light")
+        theta, phi, r = _orbit(theta + dtheta, phi + dphi, r, name="light")
         changes.update({"light.theta": theta, "light.phi": phi, "light.r": r})
         return self._with(**changes)
 

@@ -572,3 +572,82 @@ def test_grazing_angle_mean_tone_and_anisotropy(gl, gl_ctx):
     for filt, (mean, _) in got.items():
         assert abs(mean - mean_tone) <= 0.04, (filt, mean, mean_tone)
     assert got["aniso16"][1] > got["trilinear"][1], got
+
+
+# -- case 8: uv far from the origin ---------------------------------------------------------------------------
+@pytest.mark.parametrize("offset", [1e4 + 0.3, 1e5 + 0.3, 1e6 + 0.3, -1e6 + 0.3])
+def test_uv_far_from_origin_renders_like_uv_near_it(gl, gl_ctx, offset, monkeypatch):
+    """A quad with uv + offset renders exactly like uv + 0: Mesh.vertex_array shifts each chart by an
+    integer in float64 before the float32 cast (REPEAT makes that invisible). Naive upload of the raw uv:
+    float32 spacing at 1e6 is 0.0625 uv = 2 texels of a 32 atlas, the strokes shatter (asserted)."""
+    atlas = noise_atlas()
+    s = scene(**{**FACE_ON, "camera.r": 2.0, "output.size": [48, 48], "style.filter": "bilinear"})
+    near = quad(repeats=2.0)
+    near.uv = near.uv + (offset - np.floor(offset))  # the same texture phase, near the origin
+    far = quad(repeats=2.0)
+    far.uv = far.uv + offset
+    base, _, _ = gl.frame(s, mesh=near, atlas=atlas)
+    shifted, _, _ = gl.frame(s, mesh=far, atlas=atlas)
+    assert np.abs(base.astype(int) - shifted.astype(int)).max() <= 1
+    raw = (far.uv.astype(np.float32).astype(np.float64) - far.uv)
+    loss_texels = np.abs(raw).max() * atlas.size
+    if abs(offset) >= 1e6:
+        assert loss_texels > 0.25  # the naive precision loss, in texels (0.40 measured at 1e6 + 0.3)
+        monkeypatch.setattr(Mesh, "uv_for_upload", lambda self: self.uv.copy())
+        naive = Mesh(far.positions, far.normals, far.uv, far.faces)
+        broken, _, _ = gl.frame(s, mesh=naive, atlas=atlas)
+        assert np.abs(base.astype(int) - broken.astype(int)).mean() > 10
+
+
+# -- case 9: scale, one triangle, two million triangles --------------------------------------------------------
+@pytest.mark.parametrize("factor", [1e-8, 1e8])
+def test_scaled_meshes_render_like_the_unit_mesh(gl, gl_ctx, tmp_path, factor):
+    """Sphere files scaled by 1e-8 / 1e8 (and shifted) render identically to the unit file: normalization
+    runs in float64 at load and the degenerate-face test is relative to the mesh size (naive: an absolute
+    epsilon drops every face at 1e-8, asserted; float32 positions at 3e8 are spaced 32 apart)."""
+    m = sphere(12)
+    unit = write_obj(tmp_path / "unit.obj", m.positions, m.faces, m.normals)
+    scaled = write_obj(tmp_path / "scaled.obj", m.positions * factor + 3 * factor, m.faces, m.normals)
+    s = scene(**{"mesh.source": unit})
+    a, _, _ = gl.frame(s)
+    b, _, _ = gl.frame(s.replace(**{"mesh.source": scaled}))
+    assert np.abs(a.astype(int) - b.astype(int)).max() <= 1
+    if factor < 1:  # a naive absolute area epsilon (1e-12) would call every face of the 1e-8 mesh degenerate
+        p = m.positions * factor
+        twice_area = np.linalg.norm(np.cross(p[m.faces[:, 1]] - p[m.faces[:, 0]], p[m.faces[:, 2]] - p[m.faces[:, 0]]), axis=1)
+        assert (twice_area < 1e-12).all()
+
+
+def test_one_triangle_matches_reference(gl, gl_ctx, tmp_path):
+    """A single triangle file (no normals: computed face normal) renders like the reference, both sides."""
+    path = write_obj(tmp_path / "tri.obj", [(0, 0, 0), (1, 0, 0), (0, 1, 0.2)], [(0, 1, 2)])
+    for phi in (1.5707963267948966, 4.71238898038469):  # front, then back (two-sided lighting)
+        s = scene(**{"mesh.source": path, "camera.theta": 1.5707963267948966, "camera.phi": phi,
+                     "light.directional": [0.2, 0.3, np.sin(phi)]})
+        image, g, want = gl.frame(s)
+        assert g["mask"].sum() > 100
+        assert_basic_matches(image, g, want)
+
+
+@pytest.mark.slow
+def test_two_million_triangles_render_once():
+    """2M-face sphere: upload and one 64x64 frame, equal to the reference, in a few seconds."""
+    import time
+
+    from renderer.pipeline import Renderer
+
+    mesh = sphere(1002)
+    assert mesh.n_faces >= 1_000_000
+    big = Mesh(np.vstack([mesh.positions, mesh.positions * 0.5]), np.vstack([mesh.normals, mesh.normals]),
+               np.vstack([mesh.uv, mesh.uv]), np.vstack([mesh.faces, mesh.faces + len(mesh.positions)]))
+    assert big.n_faces >= 2_000_000
+    r = Renderer()
+    try:
+        start = time.perf_counter()
+        s = scene(**{"output.size": [64, 64]})
+        image, g, want = Checked(r).frame(s, mesh=big)
+        elapsed = time.perf_counter() - start
+        assert_basic_matches(image, g, want)
+        assert elapsed < 20.0, elapsed
+    finally:
+        r.release()

@@ -48,6 +48,7 @@ def test_turntable_150_frames_is_flat(longrun):
 
 @pytest.mark.slow
 def test_40_atlas_generations_are_flat(longrun):
-    result = longrun.atlases(count=40, size=64, every=4, warmup=0.2)
+    # stipple takes ~0.5 s per atlas at any size; the bench (all three styles, 200 runs) covers it
+    result = longrun.atlases(count=40, size=64, every=4, warmup=0.2, styles=("crosshatch", "bricks"))
     assert _median_growth(result["samples"], result["warm_index"]) <= 0.05
     assert result["rss_max"] <= result["rss_warm"] * 1.10 + 8 * 2**20

@@ -98,7 +98,7 @@ def test_effects_follow_the_scene(changes, present, absent):
 @pytest.mark.parametrize("path", SCENES, ids=[p.name for p in SCENES])
 def test_example_scenes_load(path):
     s = load_scene(path)
-    assert s.style.shader in ("basic", "toon", "penink", "wireframe", "textured")
+    assert s.style.shader in ("basic", "toon", "penink", "wireframe", "textured", "gooch")
 
 
 def test_default_scene_file_exists_and_matches_issue_keys():

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from renderer.camera import R_MAX, R_MIN, THETA_MAX, THETA_MIN, orbit_position
+from renderer.camera import R_MIN, THETA_MAX, THETA_MIN, orbit_position
 from renderer.scene import parse_scene
-from renderer.viewer_state import ViewerState, help_text
+from renderer.viewer_state import SCENE_R_MAX, ViewerState, help_text
 
 BASE = parse_scene({"output": {"size": [32, 32], "samples": 0}})
 
@@ -108,6 +108,12 @@ def test_directional_light_stays_directional_and_unit():
     assert math.acos(light.directional[1]) == pytest.approx(0.5)
 
 
+def test_zoom_out_and_far_lights_stay_within_what_a_scene_accepts():
+    assert ViewerState(BASE).on_scroll(-500).scene.camera.r == SCENE_R_MAX
+    far = BASE.replace(**{"light.position": [1e6, 1e6, 1e6]})
+    assert ViewerState(far).on_drag("middle", 1, 0).scene.light.r == SCENE_R_MAX
+
+
 def test_unknown_button_changes_nothing():
     state = ViewerState(BASE)
     assert state.on_drag("x1", 10, 10) is state
@@ -143,7 +149,7 @@ def test_any_mouse_sequence_keeps_orbits_in_range(sequence):
     for orbit in (state.scene.camera, state.scene.light):
         assert THETA_MIN <= orbit.theta <= THETA_MAX
         assert 0.0 <= orbit.phi < 2 * math.pi
-        assert R_MIN <= abs(orbit.r) <= R_MAX
+        assert R_MIN <= abs(orbit.r) <= SCENE_R_MAX
         assert np.isfinite(orbit_position(orbit.theta, orbit.phi, orbit.r)).all()
 
 

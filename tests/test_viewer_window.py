@@ -1,7 +1,8 @@
 """The viewer in a real window under Xvfb, driven by xdotool like a person.
 
 Each style key must turn the window's picture into the offscreen ``Renderer.render``
-of the same state (SSIM >= 0.95, and closer to it than to any other style's render);
+of the same state (SSIM >= 0.95, and closer to it, in mean absolute difference, than to
+any other step's render);
 drags and the wheel must change the camera / light that the viewer reports, and the
 picture into the render at the reported state; a resize must give a framebuffer of
 the new size. Skipped, with the reason, only where no X server can start.
@@ -142,6 +143,7 @@ def offscreen():
     renderer.release()
 
 
+@pytest.mark.slow
 def test_viewer_window_keys_drags_resize(display, tmp_path, offscreen):
     from renderer.scene import load_scene
 
@@ -159,11 +161,13 @@ def test_viewer_window_keys_drags_resize(display, tmp_path, offscreen):
     viewer = ViewerProcess([str(scene_path), "--size", f"{SIZE}x{SIZE}", "--screenshot-dir", str(shots)],
                            env=dict(os.environ, DISPLAY=display), cwd=tmp_path)
     try:
-        try:
-            wid = _xdotool(display, "search", "--sync", "--onlyvisible", "--name", "^hatchrender view", timeout=30)
-        except subprocess.TimeoutExpired:
-            raise AssertionError(f"no viewer window within 30 s; rc={viewer.proc.poll()} stderr:\n{viewer.stderr()}")
-        wid = wid.split()[0]
+        wid, deadline = "", time.monotonic() + 30
+        while not wid and viewer.proc.poll() is None and time.monotonic() < deadline:
+            found = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "^hatchrender view"],
+                                   env=dict(os.environ, DISPLAY=display), capture_output=True, text=True)
+            wid = found.stdout.split()[0] if found.returncode == 0 and found.stdout.split() else ""
+            time.sleep(0.1)
+        assert wid, f"no viewer window within 30 s; rc={viewer.proc.poll()} stderr:\n{viewer.stderr()}"
         _xdotool(display, "windowfocus", "--sync", wid)
 
         def shot(*keys):
@@ -187,11 +191,12 @@ def test_viewer_window_keys_drags_resize(display, tmp_path, offscreen):
         previous, scores = first, []
         for index, (keys, _change) in enumerate(KEY_STEPS):
             image, _ = shot(*keys.split())
-            similarity = [_ssim(image, e) for e in expected]
-            scores.append(round(similarity[index], 4))
-            assert similarity[index] >= SSIM_MIN, f"key {keys!r}: SSIM {similarity[index]:.3f} < {SSIM_MIN}"
+            similarity = _ssim(image, expected[index])
+            scores.append(round(similarity, 4))
+            assert similarity >= SSIM_MIN, f"key {keys!r}: SSIM {similarity:.3f} < {SSIM_MIN}"
+            distance = [np.abs(image.astype(int) - e).mean() for e in expected]  # closest to its own state's render
             distinct = [j for j, e in enumerate(expected) if not np.array_equal(e, expected[index])]
-            assert all(similarity[index] > similarity[j] for j in distinct), f"key {keys!r}: {similarity}"
+            assert all(distance[index] < distance[j] for j in distinct), f"key {keys!r}: {distance}"
             assert np.abs(image.astype(int) - previous).mean() > 0.05, f"key {keys!r} did not change the picture"
             previous = image
         print("SSIM per key:", dict(zip([k for k, _ in KEY_STEPS], scores)))
@@ -248,8 +253,16 @@ def test_viewer_window_keys_drags_resize(display, tmp_path, offscreen):
         scene = scene.replace(**{"output.size": [200, 150]})
         check_render(image, state5)
 
+        deadline = time.monotonic() + 5                                  # the caption's status: mode, camera, fps
+        while "200x150" not in (caption := _xdotool(display, "getwindowname", wid)) and time.monotonic() < deadline:
+            time.sleep(0.1)                                              # (status updates at most every 0.5 s)
+        assert caption.startswith("hatchrender view: penink crosshatch seed vertex | camera theta=") and \
+            "200x150" in caption and "ms/frame" in caption, caption
+        _xdotool(display, "key", "h")
         _xdotool(display, "key", "Escape")
         assert viewer.proc.wait(timeout=15) == 0, viewer.stderr()
+        assert any("hatchrender view controls:" in line for line in viewer.stderr_lines), viewer.stderr()
+        assert any(re.search(r"\| \d+x\d+ \| [\d.]+ ms/frame \(\d+ fps\)$", line) for line in viewer.stderr_lines)
         assert "Traceback" not in viewer.stderr()
     finally:
         if viewer.proc.poll() is None:
@@ -270,3 +283,50 @@ def test_view_bad_size_is_an_input_error(tmp_path):
                            "--size", "0x10"], env=dict(os.environ, DISPLAY=":12345"), cwd=tmp_path,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "--size" in done.stderr, done.stderr
+
+
+def test_a_state_that_cannot_draw_goes_back_to_the_last_good_one():
+    """The viewer's frame logic (no window): bad input from the pipeline is a message, not a crash."""
+    import io
+
+    from hatchgen.errors import InputError
+    from renderer.scene import parse_scene
+    from renderer.viewer import Viewer
+    from renderer.viewer_state import ViewerState
+
+    class FakeRenderer:
+        def __init__(self):
+            self.drawn = []
+
+        def draw(self, scene):
+            if scene.style.mode == "seed":
+                raise InputError("[style].mode: 'seed' needs a 5-tone atlas")
+            self.drawn.append(scene.style.mode)
+            return "fbo"
+
+    class FakeContext:
+        screen = "screen"
+
+        def __init__(self):
+            self.copies = []
+
+        def copy_framebuffer(self, dst, src):
+            self.copies.append((dst, src))
+
+        def finish(self):
+            pass
+
+    viewer = Viewer.__new__(Viewer)
+    viewer.renderer, viewer.ctx, viewer.err, viewer._tty = FakeRenderer(), FakeContext(), io.StringIO(), False
+    viewer.state, viewer._good, viewer._status_text = ViewerState(parse_scene({})), None, ""
+    viewer._draw()
+    good = viewer.state
+    viewer.state = viewer.state.on_key("m")[0]
+    viewer._draw()
+    assert viewer.state is good and viewer.renderer.drawn == ["array", "array"]
+    assert viewer.ctx.copies == [("screen", "fbo")] * 2
+    assert "needs a 5-tone atlas (back to the last state that drew)" in viewer.err.getvalue()
+    viewer._good = None
+    viewer.state = viewer.state.on_key("m")[0]
+    with pytest.raises(InputError):                                  # nothing drew yet: the CLI reports it
+        viewer._draw()

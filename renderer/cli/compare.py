@@ -86,7 +86,8 @@ def _label(entry) -> list:
 @click.option("--out", required=True, type=click.Path(dir_okay=False), help="contact sheet PNG")
 @click.option("--metrics", type=click.Path(dir_okay=False), help="metrics JSON")
 def compare(scene_file, atlases, modes, size, out, metrics):
-    """Render SCENE_FILE (default: the teapot) with every --atlas (and --mode) into one contact sheet.
+    """Render SCENE_FILE (default: the teapot, assets/scenes/teapot_penink.toml at 512x512) with every
+    --atlas (and --mode) into one contact sheet.
 
     Per frame: the atlas's tone metrics (monotonicity margin, mip drift, nesting loss, seam ratio),
     its rendered tone curve on the lit sphere (Spearman, largest reversal, tonal range: see
@@ -113,7 +114,9 @@ def compare(scene_file, atlases, modes, size, out, metrics):
         overrides["output.size"] = parse_size_range(size, *SIZE_RANGE)
     elif scene_file is None:
         overrides["output.size"] = [512, 512]
-    scene = load_scene(scene_file, overrides=overrides)
+    default = Path(__file__).resolve().parents[2] / "assets" / "scenes" / "teapot_penink.toml"
+    scene = load_scene(scene_file if scene_file is not None or not default.is_file() else default,
+                       overrides=overrides)
     if size is None and not all(SIZE_RANGE[0] <= v <= SIZE_RANGE[1] for v in scene.output.size):
         raise InputError(f"[output].size: {list(scene.output.size)} is out of range for compare "
                          f"(allowed: each side {SIZE_RANGE[0]}..{SIZE_RANGE[1]}, or pass --size)")

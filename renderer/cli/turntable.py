@@ -33,6 +33,7 @@ def write_animation(path, frames, *, fps: float) -> Path:
             imageio.mimsave(tmp, list(frames), format="GIF", duration=1000.0 / fps, loop=0)
         else:
             imageio.mimsave(tmp, list(frames), format="FFMPEG", fps=fps, macro_block_size=1)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
