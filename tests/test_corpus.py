@@ -41,6 +41,7 @@ class Case:
     env: dict = field(default_factory=dict)
     creates: tuple = ()        # code 0: files (relative to T) that must be written
     xfail: str = ""            # reason naming the module owner (strict)
+    inproc: bool = False       # a variant of a subprocess case: run main(argv) in this process (fast)
 
 
 def _write(path: Path, data: bytes = b"x") -> None:
@@ -92,16 +93,19 @@ A = "{C}/atlases/"
 I = "{C}/images/"
 OUT = ["--out", "{T}/out.png"]
 
+SCENE_INPROC = {"syntax_value.toml", "wrong_type_vector.toml", "bad_samples.toml", "zero_size.toml",
+                "nan_value.toml", "bad_shader.toml"}
+JSON_INPROC = {"escape_nested.json", "wrong_tones.json", "top_level_list.json", "binary.json"}
+
 CASES = [
     # ---- meshes (hatchrender render --mesh FILE)
     *[Case(f"mesh-{name}", RENDER + ["--mesh", M + name] + OUT, name) for name in (
-        "empty.obj", "empty.ply", "empty.stl", "empty.glb", "empty.off", "whitespace.obj",
-        "truncated.obj", "truncated.ply", "truncated.stl", "truncated.glb", "truncated.off",
-        "garbage.obj", "garbage.stl", "text.glb",
-        "faces_past_end.obj", "faces_past_end.off", "faces_past_end.ply",
-        "no_faces.obj", "no_faces.ply", "all_degenerate.obj",
-        "nan_vertex.obj", "inf_vertex.obj", "nan_vertex.stl",
-        "cube.xyz", "directory.obj")],
+        "empty.obj", "truncated.obj", "truncated.ply", "truncated.stl", "truncated.glb", "garbage.obj",
+        "faces_past_end.obj", "no_faces.obj", "nan_vertex.obj", "directory.obj")],
+    *[Case(f"mesh-{name}", RENDER + ["--mesh", M + name] + OUT, name, inproc=True) for name in (
+        "empty.ply", "empty.stl", "empty.glb", "empty.off", "whitespace.obj", "truncated.off", "garbage.stl",
+        "text.glb", "faces_past_end.off", "faces_past_end.ply", "no_faces.ply", "all_degenerate.obj",
+        "inf_vertex.obj", "nan_vertex.stl", "cube.xyz")],
     Case("mesh-missing", RENDER + ["--mesh", "{T}/no_such.obj"] + OUT, "no_such.obj"),
     Case("mesh-over-size-limit", RENDER + ["--mesh", "{T}/huge.obj"] + OUT, "huge.obj", setup=_sparse_mesh),
     # these are odd but valid meshes: they must render
@@ -120,7 +124,8 @@ CASES = [
                                      "--out", "{T}/imp"], mode, code=0, creates=("imp/m.json", "imp/m.ktx2"))
       for mode in ("i16", "palette", "cmyk", "rgba")],
     # ---- scene files
-    *[Case(f"scene-{name}", [HR, "render", S + name] + OUT, names) for name, names in (
+    *[Case(f"scene-{name}", [HR, "render", S + name] + OUT, names, inproc=name in SCENE_INPROC)
+      for name, names in (
         ("syntax_error.toml", "syntax_error.toml"), ("syntax_value.toml", "syntax_value.toml"),
         ("unknown_key.toml", "did you mean 'shader'"), ("unknown_section.toml", "did you mean [camera]"),
         ("wrong_type.toml", "[camera].fov"), ("wrong_type_vector.toml", "[material].diffuse"),
@@ -134,7 +139,8 @@ CASES = [
     Case("scene-renders-nonmanifold", [HR, "render", S + "nonmanifold.toml", "--out", "{T}/r.png"],
          "nonmanifold", code=0, creates=("r.png",)),
     # ---- atlas JSON files: references must stay inside the JSON's folder
-    *[Case(f"atlas-json-{name}", [HG, "measure", A + name], names) for name, names in (
+    *[Case(f"atlas-json-{name}", [HG, "measure", A + name], names, inproc=name in JSON_INPROC)
+      for name, names in (
         ("escape_dotdot.json", "../x.png"), ("escape_absolute.json", "/etc/hostname"),
         ("escape_nested.json", "good/../../x.png"), ("missing_level.json", "tone9_level0.png"),
         ("wrong_format.json", "wrong_format.json"), ("wrong_tones.json", "wrong_tones.json"),
@@ -145,19 +151,21 @@ CASES = [
     Case("render-atlas-escape", PENINK + [A + "escape_dotdot.json"] + OUT, "../x.png"),
     Case("render-atlas-unknown", PENINK + ["crosshach"] + OUT, "crosshach"),
     # ---- CLI arguments out of range
-    *[Case(f"atlas-arg-{flag.strip('-')}-{value}", ATLAS + [flag, value], flag) for flag, value in (
+    *[Case(f"atlas-arg-{flag.strip('-')}-{value}", ATLAS + [flag, value], flag, inproc=k > 1)
+      for k, (flag, value) in enumerate((
         ("--size", "100"), ("--size", "0"), ("--size", "8192"), ("--tones", "1"), ("--tones", "99"),
         ("--style", "crosshach"), ("--mips", "boxx"), ("--seed", "-1"), ("--supersample", "0"),
         ("--targets", "0.5,0.2"), ("--targets", "0.1,0.2,0.3"), ("--targets", "a,b"), ("--name", "../evil"),
-        ("--size", "abc"))],
-    *[Case(f"ramp-arg-{flag.strip('-')}-{value}", RAMP + [flag, value], flag) for flag, value in (
+        ("--size", "abc")))],
+    *[Case(f"ramp-arg-{flag.strip('-')}-{value}", RAMP + [flag, value], flag, inproc=k > 0)
+      for k, (flag, value) in enumerate((
         ("--width", "0"), ("--width", "100000"), ("--bands", "0"), ("--softness", "2"), ("--softness", "nan"),
-        ("--threshold", "abc"), ("--threshold", "1.5"))],
+        ("--threshold", "abc"), ("--threshold", "1.5")))],
     Case("ramp-arg-kind", [HG, "ramp", "--kind", "difuse", "--out", "{T}/out"], "--kind"),
-    *[Case(f"render-arg-{flag.strip('-')}-{value}", RENDER + [flag, value] + OUT, flag) for flag, value in (
-        ("--size", "0x0"), ("--size", "big"), ("--shader", "phong"))],
+    *[Case(f"render-arg-{flag.strip('-')}-{value}", RENDER + [flag, value] + OUT, flag, inproc=k > 0)
+      for k, (flag, value) in enumerate((("--size", "0x0"), ("--size", "big"), ("--shader", "phong")))],
     # flags that override a scene key: the message may name the flag or the key it sets
-    *[Case(f"render-arg-{flag.strip('-')}-{value}", RENDER + [flag, value] + OUT, f"{flag}|{key}")
+    *[Case(f"render-arg-{flag.strip('-')}-{value}", RENDER + [flag, value] + OUT, f"{flag}|{key}", inproc=True)
       for flag, value, key in (("--samples", "3", "[output].samples"), ("--theta", "nan", "[camera].theta"),
                                ("--r", "inf", "[camera].r"), ("--light-phi", "1e9", "[light].phi"))],
     Case("render-out-not-png", RENDER + ["--out", "{T}/out.jpg"], "--out"),
@@ -233,13 +241,42 @@ def _prepare_and_run(case: Case, t: Path) -> dict:
     return {"proc": proc, "before": before, "after": _snapshot(t), "dir": t}
 
 
+def _prepare_and_run_inprocess(case: Case, t: Path) -> dict:
+    """The same checks without a new process: ``main(argv)`` of the console script, stdio captured."""
+    import contextlib
+    import io
+    import types
+
+    from hatchgen.cli import main as hatchgen_main
+    from renderer.cli import main as hatchrender_main
+
+    for rel in PREEXISTING:
+        _write(t / rel, SENTINEL)
+    if case.setup:
+        case.setup(t)
+    before = _snapshot(t)
+    assert not case.env, "cases with environment changes run in a subprocess"
+    main = {HG: hatchgen_main, HR: hatchrender_main}[case.argv[0]]
+    out, err = io.StringIO(), io.StringIO()
+    cwd = os.getcwd()
+    os.chdir(t)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main(_expand(case.argv, t)[1:])
+    finally:
+        os.chdir(cwd)
+    proc = types.SimpleNamespace(returncode=code, stdout=out.getvalue(), stderr=err.getvalue())
+    return {"proc": proc, "before": before, "after": _snapshot(t), "dir": t}
+
+
 @pytest.fixture(scope="module")
 def corpus_results(request, tmp_path_factory, corpus_before):
     """Run the selected cases concurrently (3 at a time: each is mostly process start-up)."""
     from concurrent.futures import ThreadPoolExecutor
 
     selected = [item.callspec.params["case"] for item in request.session.items
-                if getattr(item, "callspec", None) and isinstance(item.callspec.params.get("case"), Case)]
+                if getattr(item, "callspec", None) and isinstance(item.callspec.params.get("case"), Case)
+                and not item.callspec.params["case"].inproc]
     with ThreadPoolExecutor(max_workers=3) as pool:
         futures = {c.id: pool.submit(_prepare_and_run, c, tmp_path_factory.mktemp("case")) for c in selected}
         return {k: f.result() for k, f in futures.items()}
@@ -251,8 +288,8 @@ def test_there_are_at_least_30_bad_input_cases():
 
 
 @pytest.mark.parametrize("case", list(_params()))
-def test_corpus_case(case, corpus_results, corpus_before):
-    result = corpus_results[case.id]
+def test_corpus_case(case, corpus_results, corpus_before, tmp_path):
+    result = _prepare_and_run_inprocess(case, tmp_path) if case.inproc else corpus_results[case.id]
     proc, before, after, t = result["proc"], result["before"], result["after"], result["dir"]
     assert "Traceback" not in proc.stderr, proc.stderr
     assert proc.returncode == case.code, f"exit {proc.returncode}, stderr: {proc.stderr}"

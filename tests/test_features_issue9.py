@@ -92,7 +92,7 @@ def test_parts_with_other_atlas_generate_only_that_atlas(renderer, gl_ctx):
     from hatchgen import presets
 
     start = len(presets.GENERATED)
-    renderer.render(scene(**{"style.atlas_size": 32, "parts.lid": {"atlas": "stipple"}}))
+    renderer.render(scene(**{"style.atlas_size": 32, "style.atlas_seed": 9191, "parts.lid": {"atlas": "stipple"}}))
     made = [k.split("-")[1] for k in presets.GENERATED[start:] if k.startswith("atlas")]
     assert sorted(made) == ["crosshatch", "stipple"], made
 

@@ -175,9 +175,11 @@ def assert_probe_matches_reference(got, P, normal, *, eye, light, w=1.0, shinine
     vec = ref.shading_vectors(np.asarray(P, float), np.asarray(normal, float), eye=eye, light=light, light_w=w,
                               face_normal=np.asarray(fallback, float))
     spec = ref.specular_term(vec["n_dot_l"], vec["n_dot_h"], shininess=shininess)
-    for key, want in (("n_dot_l", vec["n_dot_l"]), ("n_dot_v", vec["n_dot_v"]), ("lighting", ref.lighting(vec["n_dot_l"]))):
+    pairs = (("n_dot_l", vec["n_dot_l"]), ("n_dot_v", vec["n_dot_v"]), ("lighting", ref.lighting(vec["n_dot_l"])))
+    for key, want in pairs:
         assert np.isfinite(got[key]) and abs(float(got[key]) - float(want)) <= 2e-6, (key, got[key], want)
-    assert np.isfinite(got["spec"]) and abs(float(got["spec"]) - float(spec)) <= 1e-5 * max(1.0, float(spec)), (got["spec"], spec)
+    assert np.isfinite(got["spec"]), got["spec"]
+    assert abs(float(got["spec"]) - float(spec)) <= 1e-5 * max(1.0, float(spec)), (got["spec"], spec)
     return vec, spec
 
 
@@ -408,7 +410,8 @@ def test_seed_bands_agree_with_reference_up_to_margin_and_move_by_a_line(gl, gl_
     sure = mask & (ref.seed_band_margin(light_level, spec) > BAND_EPS)
     assert len(np.unique(want[mask])) == 5, "every band (and the highlight) must be on screen"
     assert (got[sure] == want[sure]).all(), int((got != want)[sure].sum())
-    moved = s.replace(**{"light.position": [0.15 * np.sin(1e-6), 0.0, 0.15 * np.cos(1e-6)]})  # 1e-6 rad about the origin
+    # the light turned by 1e-6 rad about the origin
+    moved = s.replace(**{"light.position": [0.15 * np.sin(1e-6), 0.0, 0.15 * np.cos(1e-6)]})
     image2, _, _ = gl.frame(moved, mesh=m, atlas=atlas)
     changed = (image2 != image).any(axis=-1)
     boundary = ndimage.morphological_gradient(got, size=3) > 0
@@ -447,7 +450,8 @@ def test_array_tone_boundaries_agree_with_reference(gl, gl_ctx, blend):
 ], ids=["north-pole", "south-pole", "r=0", "r<0", "r=1e-9", "r=1e6", "light-pole-r<0"])
 def test_camera_and_light_clamps_render_finite(gl, gl_ctx, changes, clamped):
     """θ at the poles (view ∥ up: naive look_at's cross(forward, up) = 0 -> NaN matrix), r <= 0 (naive:
-    eye at the target, 0/0), r = 1e6 (the scene maximum): clamped with a note, finite matrices, the frame equals the reference."""
+    eye at the target, 0/0), r = 1e6 (the scene maximum): clamped with a note, finite matrices, the frame
+    equals the reference."""
     from renderer.pipeline import camera_setup
 
     s = scene(**changes)
@@ -614,7 +618,8 @@ def test_scaled_meshes_render_like_the_unit_mesh(gl, gl_ctx, tmp_path, factor):
     assert np.abs(a.astype(int) - b.astype(int)).max() <= 1
     if factor < 1:  # a naive absolute area epsilon (1e-12) would call every face of the 1e-8 mesh degenerate
         p = m.positions * factor
-        twice_area = np.linalg.norm(np.cross(p[m.faces[:, 1]] - p[m.faces[:, 0]], p[m.faces[:, 2]] - p[m.faces[:, 0]]), axis=1)
+        a, b, c = (p[m.faces[:, k]] for k in range(3))
+        twice_area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
         assert (twice_area < 1e-12).all()
 
 

@@ -44,7 +44,7 @@ material = st.fixed_dictionaries({
     "material.shininess": st.one_of(st.just(0.0), st.floats(0.0, 200.0), st.floats(0.0, 1e5)),
     "light.color": st.lists(st.floats(0.0, 2.0), min_size=3, max_size=3),
 })
-SETTINGS = dict(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = dict(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 @settings(**SETTINGS)
@@ -55,6 +55,8 @@ def test_property_basic_matches_reference_finite_deterministic(gl, gl_ctx, light
     again = gl.r.render(s)
     assert np.array_equal(image, again)
     mask = g["mask"]
+    if not mask.any():  # r large: the sphere is below a pixel; nothing to compare (check_frame saw the background)
+        return
     vec = reference_vectors(s, g)
     spec = ref.specular_term(vec["n_dot_l"], vec["n_dot_h"], shininess=s.material.shininess)
     tol = COLOUR_TOL + 5e-7 * s.material.shininess * spec
