@@ -193,9 +193,13 @@ def test_renders_are_deterministic_and_programs_cached(renderer, gl_ctx):
     assert np.array_equal(a, b) and len(renderer._programs) == n_programs
 
 
-def test_only_used_ramps_and_atlases_are_generated(renderer, gl_ctx):
+def test_only_used_ramps_and_atlases_are_generated(gl_ctx, tmp_path, monkeypatch):
     from hatchgen import presets
 
+    monkeypatch.setenv("HATCHGEN_CACHE", str(tmp_path / "cache"))  # empty cache: every use is a miss
+    from renderer.pipeline import Renderer
+
+    renderer = Renderer(gl_ctx)  # nothing cached in memory either
     start = len(presets.GENERATED)
     renderer.render(scene(**{"style.shader": "basic", "style.atlas": "stipple", "style.atlas_size": 32}))
     assert presets.GENERATED[start:] == []  # basic samples no atlas and no ramp
@@ -206,6 +210,7 @@ def test_only_used_ramps_and_atlases_are_generated(renderer, gl_ctx):
     renderer.render(scene(**{"style.shader": "penink", "style.highlights": False, "style.silhouettes": False,
                              "style.atlas": "stipple", "style.atlas_size": 32}))
     made = presets.GENERATED[start + 1:]
+    renderer.release()
     assert len(made) == 1 and made[0].startswith("atlas-stipple-32"), made
 
 

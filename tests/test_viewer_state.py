@@ -162,6 +162,7 @@ def test_switching_styles_generates_only_what_each_style_needs(gl_ctx, tmp_path,
     scene = parse_scene({"output": {"size": [24, 24], "samples": 0}, "style": {"atlas_size": 32}})
     state, _ = ViewerState(scene).on_key("b")
     renderer = Renderer(gl_ctx)
+    session_start = len(presets.GENERATED)
 
     def press(key):
         nonlocal state
@@ -192,4 +193,4 @@ def test_switching_styles_generates_only_what_each_style_needs(gl_ctx, tmp_path,
         assert presets.GENERATED[before:] == []                       # a new Renderer finds it on disk
     finally:
         fresh.release()
-    assert not any("stipple" in k for k in presets.GENERATED)
+    assert not any("stipple" in k for k in presets.GENERATED[session_start:])
