@@ -47,7 +47,7 @@ import numpy as np
 __all__ = ["SUPERSAMPLE", "MAX_TRUTH_SIDE", "DEGREES_PER_FRAME", "COLUMNS", "base_scene", "config_name",
            "truth_scene", "truth_factor", "area_downsample", "coverage", "image_error", "reference_error",
            "Truths", "gl_frame", "flat_draw", "time_frames", "sweep_scenes", "run_sweep", "triangle_scaling",
-           "pixel_scaling", "effect_scenes", "effect_cost", "headline", "peer_frame"]
+           "pixel_scaling", "effect_scenes", "effect_cost", "headline", "peer_frame", "peer_ms"]
 
 SUPERSAMPLE = 4
 MAX_TRUTH_SIDE = 8192
@@ -395,7 +395,9 @@ def peer_frame(scene, *, mesh):
     """pyrender (offscreen EGL) drawing ``mesh`` as ``scene`` frames it: ``(frame callable, release)``.
 
     pyrender always renders with 4x MSAA and reads colour and depth back, so its
-    ``ms`` includes readback. Raises ImportError / RuntimeError when it cannot run.
+    ``ms`` includes readback. Its ``release`` calls ``eglTerminate`` on the shared
+    EGL display, which destroys every other context of the process: use it only
+    in a process of its own (:func:`peer_ms`).
     """
     import os
 
@@ -403,6 +405,7 @@ def peer_frame(scene, *, mesh):
     import pyrender
     import trimesh
 
+    from renderer.camera import clip_planes
     from renderer.pipeline import camera_setup
 
     setup = camera_setup(scene)
@@ -411,8 +414,6 @@ def peer_frame(scene, *, mesh):
                          process=False)
     world = pyrender.Scene(ambient_light=np.array([0.1, 0.1, 0.1]), bg_color=np.array([1.0, 1.0, 1.0, 1.0]))
     world.add(pyrender.Mesh.from_trimesh(tm, smooth=True))
-    from renderer.camera import clip_planes
-
     near, far = clip_planes(float(np.linalg.norm(setup["eye"])))
     world.add(pyrender.PerspectiveCamera(yfov=np.radians(scene.camera.fov), aspectRatio=w / h, znear=near, zfar=far),
               pose=np.linalg.inv(setup["view"]))
@@ -429,6 +430,42 @@ def peer_frame(scene, *, mesh):
     return frame, offscreen.delete
 
 
+_PEER_SCRIPT = """
+import json, sys
+from renderer import bench as rb
+from renderer.meshes import load_mesh
+scene = rb.base_scene(size=(int(sys.argv[1]), int(sys.argv[2])), samples=4)
+frame, release = rb.peer_frame(scene, mesh=load_mesh(scene.mesh.source, tessellation=scene.mesh.tessellation))
+t = rb.time_frames([frame], frames=int(sys.argv[3]))[0]
+import pyrender
+print(json.dumps({"ms": t["ms"], "version": getattr(pyrender, "__version__", "?")}))
+release()
+"""
+
+
+def peer_ms(*, size, frames: int, timeout: float = 300.0) -> dict:
+    """Median pyrender frame ms (readback included) at ``size``, MSAA 4, timed in a subprocess.
+
+    Returns ``{"ms", "version"}``; raises RuntimeError with the reason when pyrender cannot run.
+    """
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYOPENGL_PLATFORM="egl")
+    try:
+        res = subprocess.run([sys.executable, "-c", _PEER_SCRIPT, str(size[0]), str(size[1]), str(frames)],
+                             capture_output=True, text=True, timeout=timeout, env=env, check=False)
+    except subprocess.TimeoutExpired:
+        raise RuntimeError(f"timed out after {timeout:g} s") from None
+    lines = [ln for ln in res.stdout.splitlines() if ln.startswith("{")]
+    if res.returncode != 0 or not lines:
+        err = [ln for ln in res.stderr.strip().splitlines() if ln.strip()]
+        raise RuntimeError(err[-1] if err else f"exit status {res.returncode}")
+    return json.loads(lines[-1])
+
+
 def headline(renderer, *, size=(1024, 1024), frames=7, peer=True, log=None) -> tuple:
     """Done-when figures at ``size``: pen-and-ink vs per-fragment Phong vs flat colour (MSAA 0 and 4) and pyrender.
 
@@ -442,24 +479,17 @@ def headline(renderer, *, size=(1024, 1024), frames=7, peer=True, log=None) -> t
                                ("flat colour", pen, lambda s, mesh=None: flat_draw(renderer, s, mesh=mesh))):
             rows.append({"section": "headline", "config": f"{label} msaa{samples}", "samples": samples})
             fns.append(gl_frame(renderer, s, draw=draw))
-    release = None
+    for r, t in zip(rows, time_frames(fns, frames=frames)):
+        r.update(t)
     peer_note = "pyrender: not run (--no-peer)"
     if peer:
         try:
-            pen = base_scene(size=size, samples=4)
-            frame, release = peer_frame(pen, mesh=renderer.mesh(pen))
-            frame()
-            rows.append({"section": "headline", "config": "pyrender 0.1.45 (PBR, msaa4, readback incl.)", "samples": 4})
-            fns.append(frame)
+            p = peer_ms(size=size, frames=frames)
+            rows.append({"section": "headline", "samples": 4, "ms": p["ms"], "readback_ms": None, "gpu_ms": None,
+                         "config": f"pyrender {p['version']} (PBR, msaa4, readback incl., own process)"})
             peer_note = None
         except Exception as exc:  # noqa: BLE001 - the peer row is optional
-            peer_note = f"pyrender: not available here ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})"
-    try:
-        for r, t in zip(rows, time_frames(fns, frames=frames)):
-            r.update(t)
-    finally:
-        if release is not None:
-            release()
+            peer_note = f"pyrender: not available here ({type(exc).__name__}: {exc})"
     for r in rows:
         total = r["ms"] + (r["readback_ms"] or 0.0)
         r["total_ms"], r["fps"] = total, 1e3 / r["ms"]

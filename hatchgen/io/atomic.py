@@ -58,3 +58,50 @@ def staging_dir(parent: Path):
         yield tmp
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _probe_writable(parent: Path) -> bool:
+    """Really try to create a file in ``parent`` (``os.access`` says yes to root even on /proc)."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".probe.", dir=parent)
+    except OSError:
+        return False
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(tmp)
+    return True
+
+
+def check_output_file(path, *, what: str = "--out", suffixes=(".png",), inputs=()) -> Path:
+    """Check an output file path before any work is done; raise InputError if it cannot be written.
+
+    The directory must exist and be writable, the suffix must be one of ``suffixes``
+    and the path must not be one of ``inputs`` (an output never overwrites an input).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> check_output_file(d / "a.png").name
+    'a.png'
+    >>> check_output_file(d / "a.txt")
+    Traceback (most recent call last):
+    ...
+    hatchgen.errors.InputError: --out: 'a.txt' is not a .png file name (allowed: *.png)
+    """
+    path = Path(path)
+    allowed = ", ".join(f"*{s}" for s in suffixes)
+    if path.suffix.lower() not in suffixes:
+        raise InputError(f"{what}: {path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: a file in an existing, writable directory)")
+    if path.is_dir():
+        raise InputError(f"{what}: '{path}' is a directory (allowed: a file name)")
+    if not _probe_writable(parent) or (path.exists() and not os.access(path, os.W_OK)):
+        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)")
+    target = path.resolve()
+    for item in inputs:
+        if item is not None and Path(item).resolve() == target:
+            raise InputError(f"{what}: '{path}' is also an input (allowed: a path that is not read by this command)")
+    return path

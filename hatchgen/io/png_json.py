@@ -340,3 +340,26 @@ def read_atlas(json_path):
                      seed=seed, name=name if isinstance(name, str) else json_path.stem, params=params)
     except ValueError as exc:
         _fail(json_path, f"inconsistent atlas ({exc})")
+
+
+def atlas_files(json_path) -> list:
+    """Every file an atlas JSON names (itself included), for "output equals an input" checks.
+
+    Unreadable or malformed JSON yields just the JSON path: reading it later reports the problem.
+
+    Examples
+    --------
+    >>> [p.name for p in atlas_files("/nonexistent/a.json")]
+    ['a.json']
+    """
+    json_path = Path(json_path)
+    out = [json_path]
+    try:
+        files = json.loads(json_path.read_text("utf-8")).get("files", {})
+        refs = [files.get("strip"), files.get("ktx2")] + [r for tone in files.get("levels", []) for r in tone]
+    except (OSError, ValueError, AttributeError, TypeError):
+        return out
+    for ref in refs:
+        if isinstance(ref, str) and not Path(ref).is_absolute() and ".." not in Path(ref).parts:
+            out.append(json_path.parent / ref)
+    return out

@@ -9,7 +9,7 @@ import click
 
 from hatchgen.errors import InputError
 
-__all__ = ["render", "parse_size", "write_png"]
+__all__ = ["render", "parse_size", "write_png", "scene_inputs"]
 
 
 def parse_size(text: str) -> list:
@@ -35,6 +35,20 @@ def write_png(path: Path, image) -> Path:
     buf = io.BytesIO()
     Image.fromarray(image).save(buf, format="PNG", compress_level=6)
     return atomic_write_bytes(Path(path), buf.getvalue())
+
+
+def scene_inputs(scene) -> list:
+    """Files a scene reads: the mesh file and the atlas JSON with every file it names."""
+    from hatchgen.io.png_json import atlas_files
+
+    inputs = []
+    if Path(scene.mesh.source).suffix:
+        inputs.append(Path(scene.mesh.source))
+    specs = [scene.style.atlas] + [scene.part(p.name).style.atlas for p in scene.parts]
+    for spec in specs:
+        if isinstance(spec, str) and spec.endswith(".json"):
+            inputs.extend(atlas_files(spec))
+    return inputs
 
 
 @click.command("render")
@@ -83,12 +97,11 @@ def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta
         value = overrides.get(key)
         if value is not None and (value.endswith(".json") or "/" in value or Path(value).suffix):
             overrides[key] = str(Path(value).resolve())
-    out_path = Path(out)
-    if not out_path.parent.exists():
-        raise InputError(f"--out: directory '{out_path.parent}' does not exist")
-    if out_path.suffix.lower() != ".png":
-        raise InputError(f"--out: {out!r} is not a .png file name (allowed: *.png)")
+    from hatchgen.io.atomic import check_output_file
+
+    out_path = check_output_file(out, what="--out", suffixes=(".png",), inputs=[scene_file])
     scene = load_scene(scene_file, overrides=overrides)
+    check_output_file(out_path, what="--out", suffixes=(".png",), inputs=scene_inputs(scene))
 
     from renderer.pipeline import Renderer
 

@@ -87,6 +87,11 @@ def _load_file(path, label):
     where = f"{label}: {str(path)!r}"
     try:
         loaded = trimesh.load(str(path), process=False)
+    except ImportError:
+        # trimesh falls back to charset detection (an optional package) for text it cannot decode:
+        # for a mesh file that means binary garbage or a truncated binary file
+        raise InputError(f"{where} cannot be parsed as a mesh (neither valid binary nor UTF-8 text "
+                         f"{path.suffix.lstrip('.').upper()} data: truncated or corrupt?)") from None
     except Exception as exc:  # trimesh raises many kinds on bad data; none may escape as a traceback
         detail = " ".join(str(exc).split())[:200] or exc.__class__.__name__
         raise InputError(f"{where} cannot be parsed as a mesh ({exc.__class__.__name__}: {detail})") from None
