@@ -76,7 +76,7 @@ class LightSection:
 class CameraSection:
     theta: float = 1.2
     phi: float = 0.0
-    r: float = 6.0
+    r: float = 3.5                      # the mesh is scaled to a unit bounding sphere
     fov: float = 40.0
 
 

@@ -187,19 +187,9 @@ CASES = [
 ]
 
 
-_CHARSET = ("renderer/meshes/load.py (mesh loader owner): trimesh decodes non-UTF-8 text with charset_normalizer, "
-            "which is not installed; the message leaks 'ModuleNotFoundError: No module named charset_normalizer'")
-_RENDER_OUT = ("renderer/cli/render.py (renderer CLI owner): --out is only checked for an existing parent after "
-               "rendering; a parent that is a file or not writable gives a traceback (and the mesh notes are "
-               "printed first, so stderr is not one line)")
-#: known product failures, routed to their owners; strict: they fail loudly once fixed
-XFAIL = {
-    "mesh-truncated.stl": _CHARSET, "mesh-garbage.obj": _CHARSET, "mesh-garbage.stl": _CHARSET,
-    "scene-bad_mesh_ref.toml": _CHARSET,
-    "render-out-under-a-file": _RENDER_OUT, "render-out-in-proc": _RENDER_OUT,
-    "render-out-is-an-atlas-level": ("renderer/cli/render.py (renderer CLI owner): --out equal to an input file "
-                                     "(here a level PNG of the --atlas) is not refused; the input is overwritten"),
-}
+#: known product failures routed to their owners: {case id: reason naming the module owner}; strict, so a
+#: fixed case fails loudly until its entry is removed (empty now: the lead fixed the last ones in fd589a8)
+XFAIL: dict = {}
 
 
 def _snapshot(root: Path) -> dict:

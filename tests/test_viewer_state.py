@@ -13,7 +13,7 @@ from renderer.camera import R_MIN, THETA_MAX, THETA_MIN, orbit_position
 from renderer.scene import parse_scene
 from renderer.viewer_state import SCENE_R_MAX, ViewerState, help_text
 
-BASE = parse_scene({"output": {"size": [32, 32], "samples": 0}})
+BASE = parse_scene({"output": {"size": [32, 32], "samples": 0}, "camera": {"r": 6.0}})
 
 # written out here, not taken from viewer_state, so a wrong table fails
 EXPECTED_STYLE = {

@@ -135,10 +135,10 @@ def _load(path) -> np.ndarray:
 
 
 @pytest.fixture(scope="module")
-def offscreen():
+def offscreen(gl_session):
     from renderer.pipeline import Renderer
 
-    renderer = Renderer()
+    renderer = Renderer(gl_session)  # the suite's one context: a second one would steal "current"
     yield renderer
     renderer.release()
 

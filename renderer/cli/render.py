@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from hatchgen.errors import InputError
+from renderer.scene import MODES, SHADERS
 
 __all__ = ["render", "parse_size", "write_png", "scene_inputs"]
 
@@ -54,9 +55,9 @@ def scene_inputs(scene) -> list:
 @click.command("render")
 @click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
 @click.option("--mesh", help="teapot | sphere | torus | a mesh file path")
-@click.option("--shader", type=click.Choice(["basic", "toon", "penink", "wireframe", "textured"]))
+@click.option("--shader", type=click.Choice(list(SHADERS)))
 @click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | an atlas .json")
-@click.option("--mode", type=click.Choice(["seed", "array"]))
+@click.option("--mode", type=click.Choice(list(MODES)))
 @click.option("--size", help="WxH, e.g. 1024x1024")
 @click.option("--samples", type=int, help="MSAA samples (0 = off)")
 @click.option("--lighting", type=click.Choice(["vertex", "fragment"]))
