@@ -404,7 +404,10 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         if not Path(atlas).is_file():
             _fail("[style].atlas", atlas, "does not exist", "an existing atlas .json, relative to the scene file")
     elif atlas not in ATLAS_PRESETS:
-        _fail("[style].atlas", atlas, "is not a known atlas", f"{', '.join(ATLAS_PRESETS)} or an atlas .json path")
+        match = difflib.get_close_matches(atlas, ATLAS_PRESETS, n=1, cutoff=0.5)
+        hint = f"; did you mean '{match[0]}'?" if match else ""
+        raise InputError(f"[style].atlas: {atlas!r} is not a known atlas (allowed: {', '.join(ATLAS_PRESETS)} "
+                         f"or an atlas .json path){hint}")
     uv = st.get("uv_scale", sd.uv_scale)
     uv = (uv, uv) if isinstance(uv, numbers.Real) and not isinstance(uv, bool) else uv
     uv_scale = _vector("[style].uv_scale", uv, 1e-6, 1e6, n=2)

@@ -94,6 +94,8 @@ def check_output_file(path, *, what: str = "--out", suffixes=(".png",), inputs=(
     if path.suffix.lower() not in suffixes:
         raise InputError(f"{what}: {path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})")
     parent = path.parent if str(path.parent) else Path(".")
+    if parent.exists() and not parent.is_dir():
+        raise InputError(f"{what}: '{parent}' is not a directory (allowed: a file in an existing, writable directory)")
     if not parent.is_dir():
         raise InputError(f"{what}: directory '{parent}' does not exist (allowed: a file in an existing, writable directory)")
     if path.is_dir():
