@@ -206,11 +206,13 @@ class Renderer:
         key = ("color", size, samples)
         if key not in self._framebuffers:
             ctx = self.ctx
-            resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)], ctx.depth_renderbuffer(size))
-            draw = resolve
             if samples > 1:
                 draw = ctx.framebuffer([ctx.renderbuffer(size, 4, samples=samples)],
                                        ctx.depth_renderbuffer(size, samples=samples))
+                # colour only: resolving into a target with depth blits the depth too (2x the cost on llvmpipe)
+                resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)])
+            else:
+                draw = resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)], ctx.depth_renderbuffer(size))
             self._framebuffers[key] = (draw, resolve)
         return self._framebuffers[key]
 
