@@ -275,3 +275,16 @@ def test_bad_options_raise_input_errors():
         import_tones([images[0], images[1][:32, :32]])
     with pytest.raises(InputError, match="NaN"):
         import_tones([images[0], np.full((64, 64), np.nan)])
+
+
+def test_blank_sources_cannot_be_calibrated_and_are_refused():
+    """A blank (all-paper) set used to import "successfully" with target error 0.75 and fudged levels."""
+    import numpy as np
+    import pytest
+
+    from hatchgen.errors import InputError
+    from hatchgen.handdrawn import import_tones
+
+    blank = [np.full((64, 64), 255, np.uint8) for _ in range(3)]
+    with pytest.raises(InputError, match="cannot be calibrated"):
+        import_tones(blank, tones=3)

@@ -83,6 +83,10 @@ def _r(x, digits=4):
     return float(round(float(x), digits))
 
 
+#: largest |darkness - target| an import may leave (a blank or solid source cannot be calibrated)
+TARGET_TOLERANCE = 0.02
+
+
 def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contrast_levels=False, seamless=True, nested=True, name="handdrawn", licence=None):
     """Import hand-drawn tone images as an :class:`~hatchgen.atlas.Atlas`; return (atlas, report).
 
@@ -205,6 +209,13 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
         fixed.append("nested: each tone composited under the lighter one (ink never disappears)")
     fixed.append("calibrated darkness onto the targets with monotone tone curves")
     level0 = np.stack([np.clip(np.rint(c * 255.0), 0, 255).astype(np.uint8) for c in calibrated])
+    for t, target in enumerate(targets):
+        reached = 1.0 - level0[t].mean(dtype=np.float64) / 255.0
+        if abs(reached - target) > TARGET_TOLERANCE:
+            source = infos[picks[t]]["file"]
+            raise InputError(f"{source}: tone {t} cannot be calibrated to darkness {target:.3f} (reached "
+                             f"{reached:.3f}: too little ink variation; allowed: drawings with strokes, "
+                             f"not blank or solid images)")
 
     # 6. mips
     from hatchgen.atlas import Atlas
