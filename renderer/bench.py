@@ -39,6 +39,8 @@ Examples
 """
 from __future__ import annotations
 
+import functools
+
 import statistics
 import time
 
@@ -196,38 +198,18 @@ class Truths:
 
 
 def flat_draw(renderer, scene, *, mesh=None):
-    """Draw ``scene``'s mesh with ``shaders/flat.frag`` (constant ink colour): the fill-rate floor.
+    """Draw ``scene`` with ``shader = "flat"`` (the ink colour per fragment): the fill-rate floor.
 
-    Same vertex stage, framebuffer, depth test and MSAA as :meth:`Renderer.draw`;
-    returns the resolved framebuffer. Uses the renderer's caches (its programs are
-    released with it).
+    Same vertex stage, framebuffer, depth test and MSAA as the scene itself; returns the
+    resolved framebuffer.
     """
-    import moderngl
+    return renderer.draw(_flat_scene(scene), mesh=mesh)
 
-    from renderer.gpu import programs as gp
-    from renderer.pipeline import _make_current, camera_setup
-    from renderer.shaderlib import compose
 
-    ctx = renderer.ctx
-    _make_current(ctx)
-    if "flat" not in renderer._programs:  # composed once: the floor pays no per-frame composition
-        renderer._programs["flat"] = gp.build_program(ctx, compose("mesh.vert", defines={}),
-                                                      compose("flat.frag", defines={}))
-    program = renderer._programs["flat"]
-    gp.set_uniform(program, "uViewProjection", camera_setup(scene)["view_projection"])
-    gp.set_uniform(program, "uInk", scene.style.ink)
-    vao, count = renderer._vao(program, mesh if mesh is not None else renderer.mesh(scene))
-    size = tuple(scene.output.size)
-    draw, resolve = renderer._framebuffer(size, renderer._check_samples(scene))
-    draw.use()
-    ctx.viewport = (0, 0) + size
-    ctx.enable(moderngl.DEPTH_TEST)
-    ctx.disable(moderngl.CULL_FACE)
-    draw.clear(*scene.output.background, 1.0, depth=1.0)
-    vao.render(moderngl.TRIANGLES, vertices=count)
-    if draw is not resolve:
-        ctx.copy_framebuffer(resolve, draw)
-    return resolve
+@functools.lru_cache(maxsize=64)
+def _flat_scene(scene):
+    """The flat-colour twin of ``scene`` (cached: timing loops must not pay for scene validation)."""
+    return scene.replace(**{"style.shader": "flat"})
 
 
 def gl_frame(renderer, scene, *, mesh=None, draw=None):

@@ -30,7 +30,7 @@ from renderer.scene_checks import _boolean, _choice, _fail, _integer, _number, _
 __all__ = ["Scene", "load_scene", "parse_scene", "effects", "SHADERS", "MODES", "FILTERS", "BUILTIN_MESHES",
            "ATLAS_PRESETS"]
 
-SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch")
+SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch", "flat")
 MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
@@ -478,7 +478,7 @@ def effects(scene: Scene) -> frozenset:
     outline = st.outline if st.silhouettes else "none"
     if st.shader in ("toon", "penink", "gooch") and outline == "ramp":
         out.add("SILHOUETTES")
-    if outline in ("screen", "hull") and st.shader != "wireframe":
+    if outline in ("screen", "hull") and st.shader not in ("wireframe", "flat"):
         out.add(f"OUTLINE_{outline.upper()}")
     samples_atlas = (st.shader == "penink") or (st.shader == "textured" and st.texture == "atlas")
     if st.shader == "penink":

@@ -42,6 +42,7 @@ FEATURES = {
     "ANISOTROPY": ("state", "anisotropic filtering (aniso4 / aniso16)"),
     "MSAA": ("state", "multisampled framebuffer, resolved before readback"),
     # issue 9 (beyond the seed)
+    "SHADER_FLAT": ("shader", "flat: the ink colour everywhere the mesh covers (the fill-rate floor)"),
     "SHADER_GOOCH": ("shader", "Gooch cool-to-warm: mix(k_cool, k_warm, (1 + N.L) / 2), [gooch] parameters"),
     "MODE_THRESHOLD": ("shader", "pen-and-ink: one threshold texture (tone at which each texel inks), AA smoothstep"),
     "DIRECTION_SURFACE": ("shader", "pen-and-ink: atlas lookup rotated per fragment to follow the light's tangent direction"),

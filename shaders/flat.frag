@@ -1,5 +1,5 @@
 #version 330 core
-// Fill-rate floor for the benchmark: the same vertex stage (mesh.vert), a constant colour per fragment.
+// shader = "flat": the same vertex stage (mesh.vert), the ink colour per fragment: the fill-rate floor.
 uniform vec3 uInk;
 out vec4 fragColor;
 

@@ -10,7 +10,7 @@ __all__ = ["program_sources", "build_program", "mesh_buffers", "build_vao", "set
 STAGES = {
     "basic": "basic.frag", "toon": "toon.frag", "penink": "penink.frag",
     "wireframe": "wireframe.frag", "textured": "textured.frag", "gbuffer": "gbuffer.frag",
-    "gooch": "gooch.frag",
+    "gooch": "gooch.frag", "flat": "flat.frag",
 }
 
 
