@@ -75,6 +75,12 @@ def main() -> int:
         save("features.png", contact_sheet(frames, [f.replace("_", " ") for f in feats], columns=4, pad=6))
     finally:
         renderer.release()
+
+    # 6. rendered tone curve on the lit sphere (the same as `hatchrender tone-curve --atlas comic`)
+    from renderer.cli import main as hatchrender
+
+    hatchrender(["tone-curve", "--atlas", "comic", "--out", str(HERE / "tone_curve_comic.png")])
+    print("wrote assets/readme/tone_curve_comic.png")
     return 0
 
 
