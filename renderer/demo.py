@@ -8,7 +8,6 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
 
 #: file stem -> scene overrides (on top of assets/scenes/teapot_penink.toml)
 SHOTS = {
@@ -39,7 +38,8 @@ def main(argv=None) -> int:
     from hatchgen.errors import InputError
     from hatchgen.io.atomic import check_writable_dir
     from hatchgen.io.png_json import write_atlas
-    from hatchgen.presets import load_atlas, load_ramp
+    from hatchgen.io.ramp_files import write_ramp
+    from hatchgen.presets import load_atlas
     from renderer.cli.render import write_png
     from renderer.pipeline import Renderer
     from renderer.scene import load_scene
@@ -61,13 +61,10 @@ def main(argv=None) -> int:
         for name in ("crosshatch", "stipple", "bricks"):
             atlas = load_atlas(name, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed)
             print(f"wrote {write_atlas(atlas, out / 'atlases')}")
-        ramps = {"diffuse": load_ramp("diffuse", width=st.ramp_width, bands=st.diffuse_bands),
-                 "specular": load_ramp("specular", width=st.ramp_width, threshold=st.specular_threshold),
-                 "edge": load_ramp("edge", width=st.ramp_width, threshold=st.edge_threshold)}
-        (out / "ramps").mkdir(exist_ok=True)
-        for kind, ramp in ramps.items():
-            image = np.repeat(np.asarray(ramp, np.uint8)[None, :, None], 16, axis=0).repeat(3, axis=2)
-            print(f"wrote {write_png(out / 'ramps' / f'{kind}.png', image)}")
+        ramps = {"diffuse": {"bands": st.diffuse_bands}, "specular": {"threshold": st.specular_threshold},
+                 "edge": {"threshold": st.edge_threshold}}
+        for kind, options in ramps.items():  # the same files as `hatchgen ramp`: N×1 PNG + JSON sidecar
+            print(f"wrote {write_ramp(out / 'ramps', kind, width=st.ramp_width, **options)}")
     finally:
         renderer.release()
     return 0

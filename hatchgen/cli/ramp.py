@@ -5,8 +5,6 @@ import click
 
 from hatchgen.errors import InputError
 
-RAMP_FORMAT = "hatchgen-ramp"
-RAMP_VERSION = 1
 
 
 def parse_thresholds(text):
@@ -19,25 +17,6 @@ def parse_thresholds(text):
     except ValueError:
         raise InputError(f"--threshold: {text!r} is not a number or comma-separated numbers (allowed: 0..1)") from None
     return values[0] if len(values) == 1 else values
-
-
-def ramp_sidecar(params: dict, png_name: str) -> dict:
-    """The JSON sidecar of a ramp: format tag, version, parameters and how to sample it."""
-    from hatchgen.io.png_json import jsonable
-
-    return {
-        "format": RAMP_FORMAT,
-        "version": RAMP_VERSION,
-        "kind": params["kind"],
-        "width": params["width"],
-        "height": 1,
-        "bands": params["bands"],
-        "thresholds": jsonable(params["thresholds"]),
-        "softness": jsonable(params["softness"]),
-        "file": png_name,
-        "texel_center": "x = (i + 0.5) / width; index 0 = unlit/dark end",
-        "sampling": {"filter": "nearest", "wrap": "clamp-to-edge", "color_space": "linear", "mipmaps": False},
-    }
 
 
 @click.command(
@@ -75,28 +54,8 @@ def ramp(kind, width, bands, threshold, softness, name, out_dir):
     the conventions of three.js MeshToonMaterial.gradientMap, Godot toon ramps
     and Unity toon shaders.
     """
-    from pathlib import Path
+    from hatchgen.io.ramp_files import write_ramp
 
-    from hatchgen.io.atomic import check_writable_dir, staging_dir
-    from hatchgen.io.png_json import check_name, dumps_json, encode_png, precheck_out_dir
-    from hatchgen.ramps import make_ramp, ramp_params
-
-    params = ramp_params(kind, width=width, bands=bands, threshold=parse_thresholds(threshold), softness=softness)
-    name = check_name(kind if name is None else name)
-    precheck_out_dir(out_dir)
-    values = make_ramp(kind, width=width, bands=bands, threshold=parse_thresholds(threshold), softness=softness)
-    out = check_writable_dir(Path(out_dir))
-    png = encode_png(values[None, :])
-    sidecar = dumps_json(ramp_sidecar(params, f"{name}.png"))
-    try:
-        import os
-
-        with staging_dir(out) as stage:  # both files complete before either is moved into place
-            for fname, data in ((f"{name}.png", png), (f"{name}.json", sidecar)):
-                (stage / fname).write_bytes(data)
-                os.chmod(stage / fname, 0o644)
-            for fname in (f"{name}.png", f"{name}.json"):
-                os.replace(stage / fname, out / fname)
-    except OSError as exc:
-        raise InputError(f"--out: cannot write to '{out}' ({exc.strerror or exc})") from None
-    click.echo(str(out / f"{name}.png"))
+    path = write_ramp(out_dir, kind, name=name, width=width, bands=bands, threshold=parse_thresholds(threshold),
+                      softness=softness)
+    click.echo(str(path))
