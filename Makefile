@@ -33,6 +33,7 @@ view: install
 	$(BIN)/hatchrender view
 
 bench: sysdeps install
+	$(BIN)/python -m pip install -q -e '.[bench]' && $(BIN)/python -m pip install -q --no-deps 'pyrender==0.1.45'
 	$(BIN)/hatchgen bench --out bench/results
 	$(BIN)/hatchrender bench --out bench/results
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from renderer import bench as rb
+from renderer import bench_costs as rc
 
 
 @pytest.fixture(scope="module")
@@ -112,7 +113,7 @@ def test_headline_and_files_name_the_machine(renderer, tmp_path):
             "cores": 2, "load": "0"}
     rows = rb.run_sweep(renderer, [small(), small(**{"style.shader": "basic"})], frames=1, turntable_frames=0,
                         info=info)
-    head, notes = rb.headline(renderer, size=(64, 48), frames=1, peer=False)
+    head, notes = rc.headline(renderer, size=(64, 48), frames=1, peer=False)
     assert notes[0].startswith("teapot penink 64x48: ") and "vs flat" in notes[0] and "ratio" in notes[0]
     assert len(head) == 6 and all(r["ms"] > 0 and r["fps"] > 0 for r in head)
     paths = write_results({"info": info, "rows": rows, "headline": head, "notes": notes, "quick": True, "frames": 1},

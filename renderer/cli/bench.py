@@ -28,6 +28,7 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
     """Run the sweep, the done-when figures and (full run) scaling and effect cost; return rows and notes."""
     from hatchgen.benchkit import growth_exponent, machine_info
     from renderer import bench as rb
+    from renderer import bench_costs as rc
     from renderer.pipeline import Renderer
 
     renderer = Renderer()
@@ -37,14 +38,14 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
         log(f"{info['renderer']} | CPU {info['cpu']} | GPU {info['gpu']}")
         scenes = rb.sweep_scenes(quick=quick)
         rows = rb.run_sweep(renderer, scenes, frames=frames, turntable_frames=4 if quick else 8, info=info, log=log)
-        head_rows, notes = rb.headline(renderer, size=headline_size, frames=frames, peer=peer, log=log)
+        head_rows, notes = rc.headline(renderer, size=headline_size, frames=frames, peer=peer, log=log)
         out = {"info": info, "rows": rows, "headline": head_rows, "notes": notes, "quick": quick, "frames": frames}
         if not quick:
             log("scaling: triangles")
             scene = rb.base_scene(size=512, samples=4)
-            tri = rb.triangle_scaling(renderer, scene, frames=3)
+            tri = rc.triangle_scaling(renderer, scene, frames=3)
             log("scaling: pixels")
-            pix = rb.pixel_scaling(renderer, scene, frames=3)
+            pix = rc.pixel_scaling(renderer, scene, frames=3)
             exps = {"triangles (all)": growth_exponent([r["x"] for r in tri], [r["ms"] for r in tri]),
                     "triangles (>= 100k)": growth_exponent([r["x"] for r in tri if r["x"] >= 9e4],
                                                            [r["ms"] for r in tri if r["x"] >= 9e4]),
@@ -53,7 +54,7 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
                                                          [r["ms"] for r in pix if r["x"] >= 2**20])}
             log("effect cost")
             out.update(scaling=tri + pix, exponents=exps,
-                       effects=rb.effect_cost(renderer, rb.base_scene(size=1024, samples=4), frames=frames))
+                       effects=rc.effect_cost(renderer, rb.base_scene(size=1024, samples=4), frames=frames))
         return out
     finally:
         renderer.release()
