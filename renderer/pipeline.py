@@ -7,6 +7,12 @@ call for: a scene without highlights compiles no specular code and loads no
 specular ramp; an atlas or ramp is generated (hatchgen.presets, disk-cached)
 only when the scene samples it.
 
+This module holds the caches and the order of a frame; the GPU work it
+orders lives in :mod:`renderer.gpu`: ``programs`` (compose, compile, VAOs),
+``scene_textures`` (atlas, ramps, paper grain), ``bindings`` (uniforms and
+texture units of a draw), ``frame`` (render targets, readback, release),
+``edges`` (outline and paper passes).
+
 Examples
 --------
 >>> from renderer.scene import parse_scene
@@ -20,9 +26,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from hatchgen.errors import InputError
+from renderer.gpu import frame
 from renderer.gpu import programs as gp
 from renderer.gpu import textures as gt
+from renderer.gpu.bindings import bind_scene
+from renderer.gpu.scene_textures import SceneTextures, release_cached
 from renderer.scene import Scene, effects
 
 __all__ = ["Renderer", "render", "camera_setup"]
@@ -101,7 +109,7 @@ class Renderer:
             self._owns_ctx = False
         self.ctx = ctx
         self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
-        self._textures, self._framebuffers = {}, {}
+        self._textures, self._framebuffers = {}, {}   # see renderer.gpu.scene_textures and renderer.gpu.frame
         self.notes: list = []
         self._atlas_override = None
 
@@ -130,7 +138,7 @@ class Renderer:
         if fragment == "gbuffer":
             features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
         elif "MODE_ARRAY" in features:
-            tones = self._atlas(scene).tones
+            tones = self._scene_textures(scene).atlas().tones
             values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
         key = ("sources", fragment, frozenset(features), tuple(sorted(values.items())))
         cache = self.__dict__.setdefault("_sources_cache", {})
@@ -159,109 +167,11 @@ class Renderer:
             self._vaos[vkey] = gp.build_vao(self.ctx, program, vbo, ibo)
         return self._vaos[vkey], count
 
-    def _atlas(self, scene: Scene):
-        from hatchgen.presets import load_atlas
-
-        if self._atlas_override is not None:
-            return self._atlas_override
-        st = scene.style
-        key = ("atlas", st.atlas, st.atlas_size, st.tones, st.mips, st.atlas_seed)
-        if key not in self._textures:
-            self._textures[key] = load_atlas(st.atlas, size=st.atlas_size, tones=st.tones, mips=st.mips,
-                                             seed=st.atlas_seed)
-        return self._textures[key]
-
-    def _atlas_texture(self, scene: Scene, layout: str):
-        atlas = self._atlas(scene)
-        key = (layout, id(atlas))
-        if key not in self._textures:
-            self._textures[("keep", id(atlas))] = atlas  # keep it alive so its id stays unique
-            if layout == "threshold":
-                from hatchgen.threshold import threshold_levels
-                from renderer.gpu.threshold import upload_threshold
-
-                self._textures[key] = upload_threshold(self.ctx, threshold_levels(atlas))
-            else:
-                upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
-                self._textures[key] = upload(self.ctx, atlas)
-        tex, has_mips = self._textures[key]
-        gt.set_filter(self.ctx, tex, scene.style.filter, has_mips=has_mips)
-        return tex
-
-    def _ramp_texture(self, scene: Scene, kind: str):
-        from hatchgen.presets import load_ramp
-
-        st = scene.style
-        opts = {"width": st.ramp_width, "softness": st.ramp_softness}
-        if kind == "diffuse":
-            opts["bands"] = st.diffuse_bands
-        else:
-            opts["threshold"] = st.specular_threshold if kind == "specular" else st.edge_threshold
-        key = ("ramp", kind, tuple(sorted(opts.items())))
-        if key not in self._textures:
-            self._textures[key] = gt.upload_ramp(self.ctx, load_ramp(kind, **opts))
-        return self._textures[key]
-
-    def _framebuffer(self, size: tuple, samples: int):
-        key = ("color", size, samples)
-        if key not in self._framebuffers:
-            ctx = self.ctx
-            if samples > 1:
-                draw = ctx.framebuffer([ctx.renderbuffer(size, 4, samples=samples)],
-                                       ctx.depth_renderbuffer(size, samples=samples))
-                # colour only: resolving into a target with depth blits the depth too (2x the cost on llvmpipe)
-                resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)])
-            else:
-                draw = resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)], ctx.depth_renderbuffer(size))
-            self._framebuffers[key] = (draw, resolve)
-        return self._framebuffers[key]
+    def _scene_textures(self, scene: Scene) -> SceneTextures:
+        """The textures ``scene`` samples, made on first use (the draw's atlas override, if any, replaces its own)."""
+        return SceneTextures(self.ctx, self._textures, scene, atlas=self._atlas_override)
 
     # -- passes ----------------------------------------------------------
-    def _bind(self, scene: Scene, program, fragment: str, setup: dict):
-        m, li, st = scene.material, scene.light, scene.style
-        feats = effects(scene)
-        values = {
-            "uViewProjection": setup["view_projection"], "uUvScale": st.uv_scale, "uEye": setup["eye"],
-            "uLightPosition": setup["light"], "uLightColor": li.color, "uShininess": m.shininess,
-            "uKe": m.emissive, "uKa": m.ambient, "uKd": m.diffuse, "uKs": m.specular,
-            "uGlobalAmbient": li.ambient, "uInk": st.ink, "uPaper": st.paper,
-            "uCool": scene.gooch.cool, "uWarm": scene.gooch.warm, "uAlpha": scene.gooch.alpha,
-            "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
-            "uScreenTile": st.atlas_size / st.uv_scale[0],
-        }
-        for name, value in values.items():
-            gp.set_uniform(program, name, value)
-        if fragment == "gbuffer":
-            return
-        units = []
-        if "MODE_ARRAY" in feats:
-            units.append(("uAtlas", self._atlas_texture(scene, "packed")))
-        if "MODE_THRESHOLD" in feats:
-            units.append(("uThreshold", self._atlas_texture(scene, "threshold")))
-        if "MODE_SEED" in feats:
-            if self._atlas(scene).tones != 5:
-                raise InputError(f"[style].mode: 'seed' needs a 5-tone atlas, {st.atlas!r} has "
-                                 f"{self._atlas(scene).tones} (allowed: tones = 5, or mode = 'array')")
-            units.append(("uStrip", self._atlas_texture(scene, "strip")))
-        if fragment == "textured" and "CHECKER" not in feats:
-            units.append(("uStrip", self._atlas_texture(scene, "strip")))
-        if fragment == "toon":
-            units.append(("uDiffuseRamp", self._ramp_texture(scene, "diffuse")))
-            if "HIGHLIGHTS" in feats:
-                units.append(("uSpecularRamp", self._ramp_texture(scene, "specular")))
-        if "SILHOUETTES" in feats:
-            units.append(("uEdgeRamp", self._ramp_texture(scene, "edge")))
-        for unit, (name, tex) in enumerate(units):
-            if gp.set_uniform(program, name, unit):
-                tex.use(unit)
-
-    def _check_samples(self, scene: Scene) -> int:
-        samples = scene.output.samples if scene.output.samples > 1 else 0
-        if samples > self.ctx.max_samples:
-            raise InputError(f"[output].samples: {samples} exceeds this GL's maximum "
-                             f"(allowed: 0..{self.ctx.max_samples})")
-        return samples
-
     @_current
     def draw(self, scene: Scene, *, mesh=None, atlas=None):
         """Draw the scene into the cached framebuffer (resolved when MSAA) and return that framebuffer.
@@ -284,16 +194,13 @@ class Renderer:
         self.notes = list(getattr(mesh, "notes", [])) + setup["notes"]
         order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
-        draw, resolve = self._framebuffer(size, self._check_samples(scene))
-        draw.use()
-        ctx.viewport = (0, 0) + size
-        ctx.enable(moderngl.DEPTH_TEST)
-        ctx.disable(moderngl.CULL_FACE)
-        draw.clear(*scene.output.background, 1.0, depth=1.0)
+        draw, resolve = frame.color_targets(ctx, self._framebuffers, size,
+                                            frame.check_samples(ctx, scene.output.samples))
+        frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
         for part_scene, first, count in items:
             fragment = part_scene.style.shader
             program = self._program(part_scene)
-            self._bind(part_scene, program, fragment, setup)
+            bind_scene(program, part_scene, fragment, setup, self._scene_textures(part_scene))
             vao, total = self._vao(program, mesh, order)
             ctx.wireframe = fragment == "wireframe"
             try:
@@ -335,20 +242,13 @@ class Renderer:
             passes.screen_edges(resolve, self._vao, mesh, setup=setup, width_px=st.outline_width,
                                 crease_angle=st.crease_angle, ink=st.ink)
         if "PAPER_GRAIN" in feats:
-            from hatchgen.paper import make_paper_grain
-
-            key = ("grain", st.atlas_seed)
-            if key not in self._textures:
-                self._textures[key] = make_paper_grain(size=256, seed=st.atlas_seed)
-            passes.paper(resolve, self._textures[key], strength=st.paper_strength, scale=st.paper_scale)
+            grain = self._scene_textures(scene).paper_grain()
+            passes.paper(resolve, grain, strength=st.paper_strength, scale=st.paper_scale)
 
     @_current
     def render(self, scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
         """The frame as an (H, W, 3) uint8 array, row 0 at the top."""
-        fbo = self.draw(scene, mesh=mesh, atlas=atlas)
-        w, h = scene.output.size
-        data = fbo.read(viewport=(0, 0, w, h), components=3, alignment=1)
-        return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
+        return frame.read_color(self.draw(scene, mesh=mesh, atlas=atlas), tuple(scene.output.size))
 
     @_current
     def gbuffer(self, scene: Scene, *, mesh=None) -> dict:
@@ -364,23 +264,13 @@ class Renderer:
         mesh = mesh if mesh is not None else self.mesh(scene)
         setup = camera_setup(scene)
         program = self._program(scene, "gbuffer")
-        self._bind(scene, program, "gbuffer", setup)
+        bind_scene(program, scene, "gbuffer", setup, self._scene_textures(scene))
         vao, count = self._vao(program, mesh)
         size = tuple(scene.output.size)
-        key = ("gbuffer", size)
-        if key not in self._framebuffers:
-            self._framebuffers[key] = ctx.framebuffer([ctx.texture(size, 4, dtype="f4") for _ in range(3)],
-                                                      ctx.depth_renderbuffer(size))
-        fbo = self._framebuffers[key]
-        fbo.use()
-        ctx.viewport = (0, 0) + size
-        ctx.enable(moderngl.DEPTH_TEST)
-        ctx.disable(moderngl.CULL_FACE)
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        fbo = frame.gbuffer_target(ctx, self._framebuffers, size)
+        frame.begin(ctx, fbo, size, (0.0, 0.0, 0.0, 0.0))
         vao.render(moderngl.TRIANGLES, vertices=count)
-        w, h = size
-        planes = [np.frombuffer(fbo.read(components=4, attachment=i, dtype="f4"), np.float32).reshape(h, w, 4)[::-1]
-                  for i in range(3)]
+        planes = frame.read_planes(fbo, size, 3)
         return {"position": planes[0][..., :3].copy(), "mask": planes[0][..., 3] > 0.5,
                 "normal": planes[1][..., :3].copy(), "uv": planes[2][..., :2].copy(),
                 "lighting": planes[2][..., 2].copy(), "spec": planes[2][..., 3].copy(),
@@ -396,14 +286,7 @@ class Renderer:
     def release_framebuffers(self):
         """Release the cached framebuffers only (the next draw re-creates them at its size; the viewer's resize)."""
         _make_current(self.ctx)
-        if self._framebuffers and not self._owns_ctx:
-            self.ctx.detect_framebuffer(0).use()  # releasing the bound framebuffer breaks moderngl's next use()
-        fbos = {id(f): f for v in self._framebuffers.values() for f in (v if isinstance(v, tuple) else (v,))}
-        for fbo in fbos.values():
-            for att in list(fbo.color_attachments) + [fbo.depth_attachment]:
-                if att is not None:
-                    att.release()
-            fbo.release()
+        frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._framebuffers = {}
 
     def _release_objects(self):
@@ -414,22 +297,8 @@ class Renderer:
             ibo.release()
         for prog in self._programs.values():
             prog.release()
-        for value in self._textures.values():
-            tex = value[0] if isinstance(value, tuple) else value
-            if hasattr(tex, "release"):
-                tex.release()
-        fbos = {}
-        if self._framebuffers and not self._owns_ctx:
-            self.ctx.detect_framebuffer(0).use()  # releasing the bound framebuffer breaks moderngl's next use()
-        for value in self._framebuffers.values():
-            for fbo in (value if isinstance(value, tuple) else (value,)):
-                fbos[id(fbo)] = fbo
-        for fbo in fbos.values():
-            if True:
-                for att in list(fbo.color_attachments) + [fbo.depth_attachment]:
-                    if att is not None:
-                        att.release()
-                fbo.release()
+        release_cached(self._textures)
+        frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
         self._textures, self._framebuffers = {}, {}
 

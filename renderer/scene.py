@@ -6,6 +6,11 @@ naming ``[section].key``, the value and what is allowed; an unknown key gets
 the closest valid key as a suggestion. Paths (``[mesh].source``,
 ``[style].atlas`` when it ends in ``.json``) resolve relative to the scene file.
 
+This module parses and validates; the sections with their defaults and
+allowed values are :mod:`renderer.scene_sections`, ``[parts.<group>]``
+overrides :mod:`renderer.scene_parts`, :func:`effects`
+:mod:`renderer.scene_effects` (all re-exported here).
+
 Examples
 --------
 >>> s = parse_scene({})
@@ -26,122 +31,19 @@ from pathlib import Path
 
 from hatchgen.errors import InputError
 from renderer.scene_checks import _boolean, _choice, _fail, _integer, _number, _vector
+from renderer.scene_effects import effects
+from renderer.scene_parts import parse_parts, part_data, replace_part
+from renderer.scene_sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
+                                     MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES,
+                                     CameraSection, GoochSection, LightSection, MaterialSection, MeshSection,
+                                     OutputSection, PartSection, StyleSection)
+from renderer.scene_sections import SECTIONS as _SECTIONS
 
 __all__ = ["Scene", "load_scene", "parse_scene", "effects", "SHADERS", "MODES", "FILTERS", "BUILTIN_MESHES",
-           "ATLAS_PRESETS"]
-
-SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch", "flat")
-MODES = ("seed", "array", "threshold")
-OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
-DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
-PAPER_TEXTURES = ("none", "grain")
-#: [style] keys that belong to the whole frame, not to one mesh part
-FRAME_STYLE_KEYS = ("outline", "outline_width", "crease_angle", "paper_texture", "paper_strength", "paper_scale")
-LIGHTING = ("vertex", "fragment")
-FILTERS = ("nearest", "bilinear", "trilinear", "aniso4", "aniso16")
-MIPS = ("strokes", "box", "none")
-TEXTURES = ("atlas", "checker")
-BUILTIN_MESHES = ("teapot", "sphere", "torus")
-ATLAS_PRESETS = ("crosshatch", "stipple", "bricks", "pencil", "comic", "p", "o", "i", "u")
-SAMPLES = (0, 1, 2, 4, 8, 16)
-
-
-@dataclass(frozen=True)
-class MeshSection:
-    source: str = "teapot"          # built-in name or a mesh file path (absolute after loading)
-    tessellation: int = 12          # teapot / primitive subdivision
-
-
-@dataclass(frozen=True)
-class MaterialSection:
-    emissive: tuple = (0.0, 0.0, 0.0)
-    ambient: tuple = (0.1, 0.1, 0.1)
-    diffuse: tuple = (0.8, 0.8, 0.8)
-    specular: tuple = (1.0, 1.0, 1.0)
-    shininess: float = 32.0
-
-
-@dataclass(frozen=True)
-class LightSection:
-    theta: float = 0.8
-    phi: float = 0.5
-    r: float = 10.0
-    position: tuple | None = None       # point light at [x, y, z] (overrides theta/phi/r)
-    directional: tuple | None = None    # light at infinity: direction towards the light
-    color: tuple = (1.0, 1.0, 1.0)
-    ambient: tuple = (1.0, 1.0, 1.0)    # global ambient
-
-
-@dataclass(frozen=True)
-class CameraSection:
-    theta: float = 1.2
-    phi: float = 0.0
-    r: float = 3.5                      # the mesh is scaled to a unit bounding sphere
-    fov: float = 40.0
-
-
-@dataclass(frozen=True)
-class StyleSection:
-    shader: str = "penink"
-    atlas: str = "crosshatch"           # preset name or an atlas .json path
-    mode: str = "array"
-    lighting: str = "fragment"
-    highlights: bool = True
-    silhouettes: bool = True
-    blend: bool = True
-    filter: str = "trilinear"
-    uv_scale: tuple = (1.0, 1.0)        # a number or [u, v] in the file
-    ink: tuple = (0.0, 0.0, 0.0)
-    paper: tuple = (1.0, 1.0, 1.0)
-    tones: int = 5                      # generated atlases
-    atlas_size: int = 512
-    atlas_seed: int = 0
-    mips: str = "strokes"
-    texture: str = "atlas"              # textured shader: atlas strip or checker
-    diffuse_bands: int = 2              # toon ramps
-    specular_threshold: float = 0.5
-    edge_threshold: float = 0.3
-    ramp_softness: float = 0.0
-    ramp_width: int = 256
-    outline: str = "ramp"               # ramp | screen | hull | none (silhouettes = false: none)
-    outline_width: float = 2.0          # pixels (screen, hull)
-    crease_angle: float = 60.0          # degrees: normal discontinuities above it are creases (screen, hull)
-    direction: str = "uv"               # uv | surface | screen (penink stroke direction)
-    threshold_softness: float = 1.0     # threshold mode: anti-aliasing width in pixels
-    paper_texture: str = "none"         # none | grain (hatchgen.paper, seeded by atlas_seed)
-    paper_strength: float = 0.12        # grain depth: paper varies in [1 - strength, 1]
-    paper_scale: float = 1.0            # grain texels per pixel
-
-
-@dataclass(frozen=True)
-class GoochSection:
-    """Gooch et al. 1998 cool-to-warm: k_cool = cool + alpha Kd, k_warm = warm + beta Kd."""
-
-    cool: tuple = (0.0, 0.0, 0.55)
-    warm: tuple = (0.3, 0.3, 0.0)
-    alpha: float = 0.25
-    beta: float = 0.5
-
-
-@dataclass(frozen=True)
-class PartSection:
-    """Per-part overrides of [style] and [material] keys: ``(key, value)`` pairs as given in the file."""
-
-    name: str
-    overrides: tuple = ()
-
-
-@dataclass(frozen=True)
-class OutputSection:
-    size: tuple = (1024, 1024)
-    samples: int = 4
-    background: tuple = (1.0, 1.0, 1.0)
-
-
-_SECTIONS = {
-    "mesh": MeshSection, "material": MaterialSection, "light": LightSection,
-    "camera": CameraSection, "style": StyleSection, "output": OutputSection, "gooch": GoochSection,
-}
+           "ATLAS_PRESETS",
+           # re-exported from renderer.scene_sections, where they are defined
+           "FRAME_STYLE_KEYS", "MeshSection", "MaterialSection", "LightSection", "CameraSection", "StyleSection",
+           "GoochSection", "PartSection", "OutputSection"]
 
 
 @dataclass(frozen=True)
@@ -167,14 +69,7 @@ class Scene:
         >>> s.part("lid").style.atlas, s.part("lid").material.diffuse, s.part("body").style.atlas
         ('stipple', (0.5, 0.5, 0.5), 'crosshatch')
         """
-        data = self.to_dict()
-        data.pop("parts", None)
-        for part in self.parts:
-            if part.name == name:
-                for key, value in part.overrides:
-                    section = "material" if key in _MATERIAL_KEYS else "style"
-                    data[section][key] = list(value) if isinstance(value, tuple) else value
-        return parse_scene(data, base_dir=self.base_dir, resolved=True)
+        return parse_scene(part_data(self.to_dict(), self.parts, name), base_dir=self.base_dir, resolved=True)
 
     def to_dict(self) -> dict:
         """Nested plain dict (TOML-like; None values left out)."""
@@ -204,7 +99,7 @@ class Scene:
         for dotted, value in changes.items():
             section, _, key = dotted.partition(".")
             if section == "parts":
-                _replace_part(data, key, value)
+                replace_part(data, key, value)
                 continue
             if section not in _SECTIONS or not key:
                 raise InputError(f"{dotted}: unknown scene key (allowed: section.key with section in {', '.join(_SECTIONS)})")
@@ -216,59 +111,6 @@ class Scene:
             else:
                 data[section][key] = value
         return parse_scene(data, base_dir=self.base_dir, resolved=True)
-
-
-_MATERIAL_KEYS = ("emissive", "ambient", "diffuse", "specular", "shininess")
-
-
-def _replace_part(data, key, value):
-    parts = data.setdefault("parts", {})
-    name, _, sub = key.partition(".")
-    if not name:
-        raise InputError("parts: empty part name (allowed: parts.<group> or parts.<group>.<key>)")
-    if not sub:
-        if value is None:
-            parts.pop(name, None)
-        else:
-            parts[name] = dict(value)
-    elif value is None:
-        parts.get(name, {}).pop(sub, None)
-    else:
-        parts.setdefault(name, {})[sub] = value
-
-
-def _parse_parts(raw, data: dict, base: Path, resolved: bool) -> tuple:
-    """Validate [parts.<group>] tables: each key is a [style] or [material] key (frame keys excluded)."""
-    if not isinstance(raw, dict):
-        _fail("[parts]", raw, "is not a table", "[parts.<group>] tables, one per mesh group")
-    style_keys = [f.name for f in dataclasses.fields(StyleSection) if f.name not in FRAME_STYLE_KEYS]
-    allowed = style_keys + list(_MATERIAL_KEYS)
-    out = []
-    for name, table in raw.items():
-        where = f"[parts.{name}]"
-        if not isinstance(table, dict):
-            _fail(where, table, "is not a table", f"{where} with keys from [style] and [material]")
-        for key in table:
-            if key not in allowed:
-                close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
-                hint = f"did you mean {close[0]!r}?" if close else f"allowed: {', '.join(allowed)}"
-                if key in FRAME_STYLE_KEYS:
-                    hint = "a whole-frame key: set it in [style]"
-                raise InputError(f"{where}.{key}: unknown key ({hint})")
-        merged = {k: dict(v) for k, v in data.items() if k in _SECTIONS}
-        for key, value in table.items():
-            merged.setdefault("material" if key in _MATERIAL_KEYS else "style", {})[key] = value
-        try:
-            scene = parse_scene(merged, base_dir=base, resolved=resolved)
-        except InputError as exc:
-            msg = str(exc).replace("[style]", where).replace("[material]", where)
-            raise InputError(msg) from None
-        overrides = []
-        for key in table:  # keep validated (and resolved) values
-            section = scene.material if key in _MATERIAL_KEYS else scene.style
-            overrides.append((key, getattr(section, key)))
-        out.append(PartSection(name=str(name), overrides=tuple(overrides)))
-    return tuple(out)
 
 
 _MESH_SUFFIXES = (".obj", ".ply", ".stl", ".glb", ".gltf", ".off")
@@ -428,7 +270,7 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
     )
     if output.samples not in SAMPLES:
         _fail("[output].samples", output.samples, "is not a sample count", ", ".join(map(str, SAMPLES)))
-    parts = _parse_parts(data["parts"], data, base, resolved) if "parts" in data else ()
+    parts = parse_parts(data["parts"], data, base, resolved) if "parts" in data else ()
     return Scene(mesh=mesh, material=material, light=light, camera=camera, style=style, output=output,
                  gooch=gooch, parts=parts, base_dir=str(base))
 
@@ -459,44 +301,3 @@ def load_scene(path: str | Path | None = None, *, overrides: dict | None = None)
             raise InputError(f"SCENE: '{path}' is not valid TOML ({exc})") from None
         scene = parse_scene(data, base_dir=path.resolve().parent)
     return scene.replace(**overrides) if overrides else scene
-
-
-def effects(scene: Scene) -> frozenset:
-    """The feature names a scene needs (see :data:`renderer.shaderlib.FEATURES`).
-
-    Only these are composed, compiled, uploaded and generated: e.g. no
-    ``HIGHLIGHTS`` means no specular code and no specular ramp.
-    """
-    st = scene.style
-    out = {f"SHADER_{st.shader.upper()}"}
-    lit = st.shader in ("basic", "toon", "penink", "gooch")
-    if lit:
-        if st.lighting == "fragment" or st.shader == "gooch":  # gooch needs the signed N.L: per fragment
-            out.add("FRAGMENT_LIGHTING")
-        if st.highlights:
-            out.add("HIGHLIGHTS")
-    outline = st.outline if st.silhouettes else "none"
-    if st.shader in ("toon", "penink", "gooch") and outline == "ramp":
-        out.add("SILHOUETTES")
-    if outline in ("screen", "hull") and st.shader not in ("wireframe", "flat"):
-        out.add(f"OUTLINE_{outline.upper()}")
-    samples_atlas = (st.shader == "penink") or (st.shader == "textured" and st.texture == "atlas")
-    if st.shader == "penink":
-        out.add(f"MODE_{st.mode.upper()}")
-        if st.mode == "array" and st.blend:
-            out.add("BLEND")
-        if st.mode != "seed" and st.direction != "uv":
-            out.add(f"DIRECTION_{st.direction.upper()}")
-    if st.paper_texture == "grain":
-        out.add("PAPER_GRAIN")
-    if scene.parts:
-        out.add("PARTS")
-    if st.shader == "textured" and st.texture == "checker":
-        out.add("CHECKER")
-    if samples_atlas and st.filter in ("trilinear", "aniso4", "aniso16"):
-        out.add("MIPMAP")
-        if st.filter.startswith("aniso"):
-            out.add("ANISOTROPY")
-    if scene.output.samples > 1:
-        out.add("MSAA")
-    return frozenset(out)
