@@ -34,7 +34,7 @@ from renderer.scene_checks import _boolean, _choice, _fail, _integer, _number, _
 from renderer.scene_effects import effects
 from renderer.scene_parts import parse_parts, part_data, replace_part
 from renderer.scene_sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
-                                     MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES,
+                                     MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES, THRESHOLD_CALIBRATIONS,
                                      CameraSection, GoochSection, LightSection, MaterialSection, MeshSection,
                                      OutputSection, PartSection, StyleSection)
 from renderer.scene_sections import SECTIONS as _SECTIONS
@@ -247,6 +247,8 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         direction=_choice("[style].direction", st.get("direction", sd.direction), DIRECTIONS),
         threshold_softness=_number("[style].threshold_softness", st.get("threshold_softness", sd.threshold_softness),
                                    0.0, 16.0, lo_open=True),
+        threshold_calibration=_choice("[style].threshold_calibration",
+                                      st.get("threshold_calibration", sd.threshold_calibration), THRESHOLD_CALIBRATIONS),
         paper_texture=_choice("[style].paper_texture", st.get("paper_texture", sd.paper_texture), PAPER_TEXTURES),
         paper_strength=_number("[style].paper_strength", st.get("paper_strength", sd.paper_strength), 0.0, 1.0),
         paper_scale=_number("[style].paper_scale", st.get("paper_scale", sd.paper_scale), 0.05, 64.0),

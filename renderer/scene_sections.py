@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
+__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
            "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection", "MaterialSection",
            "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection", "OutputSection",
            "SECTIONS", "MATERIAL_KEYS"]
@@ -25,6 +25,7 @@ MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
 PAPER_TEXTURES = ("none", "grain")
+THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
 #: [style] keys that belong to the whole frame, not to one mesh part
 FRAME_STYLE_KEYS = ("outline", "outline_width", "crease_angle", "paper_texture", "paper_strength", "paper_scale")
 LIGHTING = ("vertex", "fragment")
@@ -98,6 +99,7 @@ class StyleSection:
     crease_angle: float = 60.0          # degrees: normal discontinuities above it are creases (screen, hull)
     direction: str = "uv"               # uv | surface | screen (penink stroke direction)
     threshold_softness: float = 1.0     # threshold mode: anti-aliasing width in pixels
+    threshold_calibration: str = "nearest"  # nearest: fast, fine strokes | bilinear: tone exact as drawn, slow
     paper_texture: str = "none"         # none | grain (hatchgen.paper, seeded by atlas_seed)
     paper_strength: float = 0.12        # grain depth: paper varies in [1 - strength, 1]
     paper_scale: float = 1.0            # grain texels per pixel

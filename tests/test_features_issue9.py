@@ -128,15 +128,15 @@ def test_threshold_levels_track_the_atlas_darkness():
     from hatchgen.threshold import threshold_darkness, threshold_levels
 
     atlas = load_atlas("crosshatch", size=128)
-    levels = threshold_levels(atlas)
+    levels = threshold_levels(atlas, calibrate="bilinear")
     assert [lv.shape[:2] for lv in levels] == [lv.shape[1:] for lv in atlas.levels]
     positions = np.arange(atlas.tones) / (atlas.tones - 1)
     dark = np.stack([threshold_darkness(lv, positions) for lv in levels], axis=1)
     error = np.abs(dark - atlas.darkness()).max(axis=0)  # per level
-    assert error[:2].max() < 0.08 and error.max() < 0.25, error  # coarse levels binarize less well
+    assert error.max() < 0.035, error  # every level (bilinear model: what the sampler draws)
     fine = threshold_darkness(levels[0], np.linspace(0, 1, 41))
     assert (np.diff(fine) >= 0).all() and fine[-1] > fine[0] + 0.5  # continuous, monotone tone
-    assert np.array_equal(levels[0], threshold_levels(atlas)[0])     # deterministic
+    assert np.array_equal(levels[0], threshold_levels(atlas, calibrate="bilinear")[0])  # deterministic
 
 
 def test_threshold_program_samples_one_texture_not_the_array(renderer):
@@ -257,3 +257,76 @@ def test_paper_grain_is_seeded_and_covers_the_page(renderer, gl_ctx):
     assert background.std() > 3 and background.min() >= 255 * 0.7 - 1
     plain = renderer.render(scene())
     assert (plain[~ndimage.binary_dilation(mask, iterations=3)] == 255).all()
+
+
+def _folded_strip(depth: float, *, occluder: float | None = None):
+    """Two flat quads meeting along the vertical line x = 0 at z = -depth/2 (valley, seen from +z) for
+    depth > 0, or at z = +depth/2 ... (ridge) for depth < 0: one crease edge, its outer edges boundaries."""
+    from renderer.meshes.mesh import Mesh
+
+    zc, zs = -0.5 * depth, 0.5 * depth
+    quads = [[(-0.6, -0.5, zs), (0.0, -0.5, zc), (0.0, 0.5, zc), (-0.6, 0.5, zs)],
+             [(0.0, -0.5, zc), (0.6, -0.5, zs), (0.6, 0.5, zs), (0.0, 0.5, zc)]]
+    if occluder is not None:   # a flat card in front of the crease's middle, at z = occluder
+        quads.append([(-0.25, -0.25, occluder), (0.25, -0.25, occluder), (0.25, 0.25, occluder),
+                      (-0.25, 0.25, occluder)])
+    positions, normals, faces = [], [], []
+    for quad in quads:
+        p = np.array(quad, np.float64)
+        n = np.cross(p[1] - p[0], p[3] - p[0])
+        base = len(positions)
+        positions.extend(p)
+        normals.extend([n / np.linalg.norm(n)] * 4)
+        faces.extend([[base, base + 1, base + 2], [base, base + 2, base + 3]])
+    positions = np.array(positions)
+    return Mesh(positions=positions, normals=np.array(normals), uv=positions[:, :2] + 0.5,
+                faces=np.array(faces, np.int64))
+
+
+@pytest.mark.parametrize("depth", [0.7, -0.7, 0.15])   # valley (faces ~50 deg to the view plane), ridge, shallow
+def test_hull_crease_line_is_solid_along_the_crease(renderer, gl_ctx, depth):
+    """The crease line is not dotted: every pixel along the middle of a known crease is ink.
+
+    Before the lines were lifted towards the eye (a fixed NDC bias of 2e-4), the faces of a valley crease
+    rose in front of the line within its width and most of it lost the depth test.
+    """
+    s = parse_scene({}).replace(**{
+        "output.size": [192, 192], "output.samples": 4, "style.shader": "basic", "style.highlights": False,
+        "style.outline": "hull", "style.outline_width": 3.0, "style.crease_angle": 20.0,
+        "style.ink": [1.0, 0.0, 0.0], "camera.theta": 1.5707963, "camera.phi": 1.5707963, "camera.r": 2.4,
+        "light.directional": [0.0, 0.0, 1.0], "material.ambient": [1.0, 1.0, 1.0],
+        "material.diffuse": [0.0, 0.0, 0.0], "material.specular": [0.0, 0.0, 0.0]})
+    image = renderer.render(s, mesh=_folded_strip(depth)).astype(int)
+    red = (image[..., 0] > 160) & (image[..., 1] < 90) & (image[..., 2] < 90)
+    column = red[:, 94:98]                                   # the crease projects onto x = 0: the centre column
+    rows = np.flatnonzero(red.any(axis=1))
+    middle = column[rows.min() + 20:rows.max() - 20]        # away from the ends (boundary lines, caps)
+    assert middle.shape[0] > 60
+    assert middle.any(axis=1).mean() == 1.0, f"{middle.any(axis=1).mean():.2f} of the crease rows are ink"
+    faces = red[rows.min() + 20:rows.max() - 20]
+    assert not faces[:, 60:80].any() and not faces[:, 112:132].any()   # the faces themselves are not ink
+
+
+def test_hull_crease_line_stays_hidden_behind_an_occluder(renderer, gl_ctx):
+    """The lift towards the eye is a few line widths, not more: a card 0.25 in front still hides the crease."""
+    s = parse_scene({}).replace(**{
+        "output.size": [192, 192], "output.samples": 0, "style.shader": "basic", "style.highlights": False,
+        "style.outline": "hull", "style.outline_width": 3.0, "style.crease_angle": 20.0,
+        "style.ink": [1.0, 0.0, 0.0], "camera.theta": 1.5707963, "camera.phi": 1.5707963, "camera.r": 2.4,
+        "light.directional": [0.0, 0.0, 1.0], "material.ambient": [1.0, 1.0, 1.0],
+        "material.diffuse": [0.0, 0.0, 0.0], "material.specular": [0.0, 0.0, 0.0]})
+    image = renderer.render(s, mesh=_folded_strip(0.3, occluder=0.1)).astype(int)
+    red = (image[..., 0] > 160) & (image[..., 1] < 90) & (image[..., 2] < 90)
+    behind = red[80:112, 94:98]                          # the crease's middle, behind the card
+    assert not behind.any()
+    assert red[48:62, 94:98].any(axis=1).all()           # but visible above the card
+
+
+def test_threshold_calibration_is_a_scene_choice_that_reaches_the_texture(renderer):
+    """[style].threshold_calibration picks the threshold texture: the two calibrations draw different frames."""
+    base = {"style.mode": "threshold", "style.atlas_size": 64, "output.size": [64, 64]}
+    fast = renderer.render(scene(**base))
+    exact = renderer.render(scene(**base, **{"style.threshold_calibration": "bilinear"}))
+    assert fast.shape == exact.shape and np.abs(fast.astype(int) - exact.astype(int)).mean() > 0.5
+    with pytest.raises(InputError, match=r"\[style\]\.threshold_calibration"):
+        scene(**{"style.threshold_calibration": "cubic"})

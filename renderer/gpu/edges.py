@@ -13,7 +13,11 @@ import numpy as np
 
 from renderer.shaderlib import compose
 
-__all__ = ["crease_edges", "ExtraPasses"]
+__all__ = ["crease_edges", "ExtraPasses", "LINE_LIFT"]
+
+#: crease lines are lifted towards the eye by this many line half-widths (world units at their depth):
+#: enough for faces up to atan(3) = 72 degrees from the view plane (shaders/lines.vert)
+LINE_LIFT = 3.0
 
 
 def crease_edges(positions, faces, *, crease_angle: float, weld: float = 1e-5) -> np.ndarray:
@@ -121,8 +125,10 @@ class ExtraPasses:
         if vkey not in self._objects:
             self._objects[vkey] = ctx.vertex_array(lines, [(vbo, "3f", "in_position")])
         w, h = ctx.viewport[2:]
+        # lift towards the eye: LINE_LIFT half-widths of the line in world units at the vertex's depth
+        lift = LINE_LIFT * 0.5 * max(width_px, 1.0) * per_pixel
         self._set(lines, uViewProjection=setup["view_projection"], uViewport=(w, h), uOutlineWidth=width_px,
-                  uDepthBias=2e-4, uInk=ink)
+                  uEye=setup["eye"], uLineLift=lift, uDepthBias=2e-4, uInk=ink)
         self._objects[vkey].render(moderngl.LINES, vertices=n)
 
     def screen_edges(self, target, vao_for, mesh, *, setup: dict, width_px: float, crease_angle: float, ink):

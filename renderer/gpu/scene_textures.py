@@ -49,14 +49,15 @@ class SceneTextures:
     def atlas_texture(self, layout: str):
         """The atlas as a texture with the scene's filter: ``layout`` is packed, strip or threshold."""
         atlas = self.atlas()
-        key = (layout, id(atlas))
+        key = (layout, id(atlas)) if layout != "threshold" else (layout, id(atlas), self.scene.style.threshold_calibration)
         if key not in self.cache:
             self.cache[("keep", id(atlas))] = atlas  # keep it alive so its id stays unique
             if layout == "threshold":
                 from hatchgen.threshold import threshold_levels
                 from renderer.gpu.threshold import upload_threshold
 
-                self.cache[key] = upload_threshold(self.ctx, threshold_levels(atlas))
+                self.cache[key] = upload_threshold(self.ctx, threshold_levels(
+                    atlas, calibrate=self.scene.style.threshold_calibration))
             else:
                 upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
                 self.cache[key] = upload(self.ctx, atlas)
