@@ -92,6 +92,10 @@ def _darkness(canvas: np.ndarray) -> float:
     return 1.0 - cv2.mean(Raster.inner(canvas))[0] / 255.0
 
 
+#: smallest darkness step a wash adds (one 8-bit code value of paper)
+WASH_STEP = 1.0 / 255.0
+
+
 def _wash(canvas: np.ndarray, darkness: float, target: float) -> np.ndarray:
     """Darken a canvas uniformly (multiplicatively) so its darkness becomes ``target``."""
     paper = 1.0 - darkness
@@ -114,7 +118,8 @@ def tone_prefixes(raster, targets, *, cap=None):
     Returns
     -------
     counts : list of int
-        Strokes used per tone (strictly increasing while strokes remain).
+        Strokes used per tone (increasing; equal for a tone that is its lighter neighbour plus a faint
+        wash, when one more stroke would overshoot a target closer than one stroke's ink).
     canvases : list of ndarray
         The canvas (supersampled) of each tone.
 
@@ -130,14 +135,26 @@ def tone_prefixes(raster, targets, *, cap=None):
     """
     n = raster.count
     canvas = raster.blank()
-    k, d = 0, 0.0
+    k, d, d_prev = 0, 0.0, 0.0
     counts, canvases = [], []
     for t, target in enumerate(targets):
         hi = n if cap is None else min(n, cap[t])
         lo = min(hi, counts[-1] + 1) if counts else 0
         if k < lo:
-            raster.draw(canvas, k, lo)
-            k, d = lo, _darkness(canvas)
+            trial = canvas.copy()
+            raster.draw(trial, k, lo)
+            d_one = _darkness(trial)
+            washed = max(target, d + WASH_STEP)
+            if d_one > target and d_one - target > washed - target:
+                # one more stroke overshoots a target closer than a stroke's ink (nearly equal
+                # neighbouring targets): a faint uniform wash is strictly darker and nearer
+                canvas = _wash(canvas, d, washed)
+                d = _darkness(canvas)
+                counts.append(k)
+                canvases.append(raster.inner(canvas).copy())
+                d_prev = d
+                continue
+            canvas, k, d = trial, lo, d_one
         while d < target and k < hi:
             # Guess the remaining strokes from the darkness per stroke so far.
             step = 32 if k == 0 or d <= 0 else int((target - d) * k / d) + 8
@@ -164,11 +181,17 @@ def tone_prefixes(raster, targets, *, cap=None):
             else:
                 k, d, canvas = hi_k, hi_d, hi_c
             break
+        if counts and d < d_prev + 0.5 * WASH_STEP:
+            # no stroke left to add under the cap (a coarser level of nearly equal targets):
+            # stay strictly darker than the lighter tone with a faint wash, which keeps nesting
+            canvas = _wash(canvas, d, max(target, d_prev + WASH_STEP))
+            d = _darkness(canvas)
         counts.append(k)
         if d < target and k >= n:
             canvases.append(_wash(raster.inner(canvas), d, target))
         else:
             canvases.append(raster.inner(canvas).copy())
+        d_prev = d
     return counts, canvases
 
 

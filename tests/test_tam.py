@@ -175,8 +175,11 @@ def test_property_monotone_finite_deterministic(style, size, seed, tt, supersamp
     assert np.all(np.diff(d, axis=0) >= 0)  # never lighter with tone, at every level
     tg = np.array(a.targets)
     if np.diff(tg).min() >= 0.03:
-        assert np.all(np.diff(d, axis=0) > 0)
-    assert np.abs(d[:, 0] - tg).max() < 0.03
+        assert np.all(np.diff(d, axis=0) > 0)  # strictly darker with tone at every level
+    # Strictly darker down to the single 8-bit texel of the 1x1 level needs >= 1/255 per tone: targets closer
+    # than that cannot all be met (found by hypothesis: 9 targets 1e-4 apart at 32 px, error 8/255 - 8e-4).
+    floor = max(0.0, float(np.max(tg[0] + np.arange(tones) / 255.0 - tg)))
+    assert np.abs(d[:, 0] - tg).max() < 0.03 + floor
     for lv in a.levels:
         assert np.all(lv[1:].astype(int) <= lv[:-1].astype(int) + 1)
     b = make_atlas(style, size=size, tones=tones, targets=targets, seed=seed, supersample=supersample)

@@ -119,7 +119,8 @@ def test_largest_reversal_equals_brute_force(values):
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.lists(st.floats(0, 1, allow_nan=False), min_size=4, max_size=12, unique=True))
+@given(st.lists(st.floats(0, 1, allow_nan=False), min_size=4, max_size=12, unique=True)
+       .filter(lambda v: np.diff(sorted(v)).min() > 1e-9))  # 1-ulp neighbours tie after bin means
 def test_sorted_curve_is_monotone(values):
     values = sorted(values)
     x = np.tile(np.linspace(0, 0.999, 12 * len(values)), (3, 1))
