@@ -17,6 +17,13 @@ COMMANDS = {
 }
 
 
+def nonempty_path(ctx, param, value):
+    """click callback: refuse an empty or blank path (``Path("")`` would silently mean the current directory)."""
+    if value is not None and not str(value).strip():
+        raise click.BadParameter(f"{value!r} is empty (allowed: a path)", ctx=ctx, param=param)
+    return value
+
+
 class LazyGroup(click.Group):
     """A click group whose subcommands live in their own modules, imported on demand."""
 

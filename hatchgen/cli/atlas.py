@@ -5,6 +5,8 @@ import difflib
 
 import click
 
+from hatchgen.cli import nonempty_path
+
 from hatchgen.errors import InputError
 
 SIZE_RANGE = (32, 4096)
@@ -85,7 +87,7 @@ Exit codes: 0 written, 2 bad input (one line on stderr, nothing written).""",
 @click.option("--seed", default=0, show_default=True, type=int, help="Random seed; same seed, same bytes.")
 @click.option("--supersample", default=2, show_default=True, type=int, help="Stroke anti-aliasing factor, 1..8.")
 @click.option("--name", default=None, help="File stem (default: the style).")
-@click.option("--out", "out_dir", required=True, type=click.Path(), help="Output directory (created if needed).")
+@click.option("--out", "out_dir", required=True, type=click.Path(), help="Output directory (created if needed).", callback=nonempty_path)
 def atlas(style, size, tones, targets, mips, seed, supersample, name, out_dir):
     """Generate a tone atlas (tonal art map): T nested tones × a mip chain."""
     import sys

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import click
 
+from hatchgen.cli import nonempty_path
+
 
 @click.command(
     "bench",
@@ -19,7 +21,7 @@ and prints the Markdown table. Pareto rows (per style) are marked with a star.
 Definitions of error and time: python -m pydoc hatchgen.bench""",
 )
 @click.option("--quick", is_flag=True, help="Sizes 128, 256, 512 and 2 repeats (full: 128..2048, 3 repeats).")
-@click.option("--out", "out_dir", default="bench/results", show_default=True, type=click.Path(),
+@click.option("--out", "out_dir", callback=nonempty_path, default="bench/results", show_default=True, type=click.Path(),
               help="Output directory.")
 @click.option("--styles", default="crosshatch,stipple,bricks", show_default=True,
               help="Comma-separated styles to sweep.")

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from hatchgen.cli import nonempty_path
+
 from hatchgen.errors import InputError
 
 __all__ = ["import_", "format_report", "parse_targets"]
@@ -22,7 +24,7 @@ def parse_targets(text):
     if text is None:
         return None
     try:
-        return tuple(float(x) for x in str(text).replace(" ", "").split(",") if x != "")
+        return tuple(float(x) for x in str(text).replace(" ", "").split(","))
     except ValueError:
         raise InputError(f"--targets: {text!r} is not a comma-separated list of numbers "
                          "(allowed: e.g. 0.04,0.2,0.4,0.6,0.78)") from None
@@ -77,7 +79,7 @@ def _check_paths(sources, out_dir: Path, name: str):
 @click.option("--seamless/--no-seamless", default=True, show_default=True,
               help="Make tiles tileable where the seam ratio is above 1.2.")
 @click.option("--licence", default=None, help="Licence/provenance note stored in the atlas JSON.")
-@click.option("--out", "out_dir", default="out/atlases", show_default=True, help="Output directory.")
+@click.option("--out", "out_dir", default="out/atlases", show_default=True, help="Output directory.", callback=nonempty_path)
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
 def import_(sources, name, tones, split, size, targets, contrast_levels, nest, seamless, licence, out_dir, as_json):
     """Import a hand-drawn tone set (a folder, files, or one strip) as an atlas.

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import click
 
+from hatchgen.cli import nonempty_path
+
 from hatchgen.errors import InputError
 
 
@@ -43,7 +45,7 @@ Exit codes: 0 written, 2 bad input (one line on stderr, nothing written).""",
 @click.option("--softness", default=0.0, show_default=True, type=float,
               help="0 = the seed's hard steps; up to 1 widens each step into a smooth, area-anti-aliased transition.")
 @click.option("--name", default=None, help="File stem (default: the kind).")
-@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=True, dir_okay=True),
+@click.option("--out", "out_dir", callback=nonempty_path, required=True, type=click.Path(file_okay=True, dir_okay=True),
               help="Output directory (created if needed).")
 def ramp(kind, width, bands, threshold, softness, name, out_dir):
     """Write a 1D toon ramp: DIR/NAME.png (WIDTH×1, 8-bit grayscale) + DIR/NAME.json.

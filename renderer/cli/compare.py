@@ -34,19 +34,23 @@ def parse_size_range(text: str, lo: int, hi: int, *, what: str = "--size") -> li
     return size
 
 
-def check_out(path, *, what: str, suffix: str) -> Path:
-    """An output file path whose directory exists and is writable, with the right suffix (else InputError)."""
-    import os
+def check_out(path, *, what: str, suffix: str, inputs=()) -> Path:
+    """An output file path whose directory exists and is writable, with the right suffix, and that is not
+    one of ``inputs`` (else InputError). See :func:`hatchgen.io.atomic.check_output_file`."""
+    from hatchgen.io.atomic import check_output_file
 
-    path = Path(path)
-    if path.suffix.lower() != suffix:
-        raise InputError(f"{what}: {str(path)!r} is not a {suffix} file name (allowed: *{suffix})")
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: an existing, writable directory)")
-    if not os.access(parent, os.W_OK | os.X_OK) or path.is_dir() or (path.exists() and not os.access(path, os.W_OK)):
-        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)")
-    return path
+    return check_output_file(path, what=what, suffixes=(suffix,), inputs=inputs)
+
+
+def input_files(scene_file, atlas_specs=()) -> list:
+    """Files a command reads: the scene file and, for each ``--atlas`` .json, every file that atlas names."""
+    from hatchgen.io.png_json import atlas_files
+
+    files = [Path(scene_file)] if scene_file else []
+    for spec in atlas_specs:
+        if spec and str(spec).endswith(".json"):
+            files.extend(atlas_files(Path(spec)))
+    return files
 
 
 def load_atlases(specs, scene) -> list:
@@ -107,8 +111,9 @@ def compare(scene_file, atlases, modes, size, out, metrics):
     from renderer.contact import contact_sheet
     from renderer.scene import load_scene
 
-    out_path = check_out(out, what="--out", suffix=".png")
-    metrics_path = check_out(metrics, what="--metrics", suffix=".json") if metrics else None
+    inputs = input_files(scene_file, atlases)
+    out_path = check_out(out, what="--out", suffix=".png", inputs=inputs)
+    metrics_path = check_out(metrics, what="--metrics", suffix=".json", inputs=inputs) if metrics else None
     overrides = {}
     if size is not None:
         overrides["output.size"] = parse_size_range(size, *SIZE_RANGE)

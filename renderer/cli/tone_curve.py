@@ -97,11 +97,11 @@ def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
       hatchrender tone-curve --atlas comic --size 256x256 --json --out out/c.png
     """
     from hatchgen.io.atomic import atomic_write_bytes
-    from renderer.cli.compare import check_out, load_atlases, parse_size_range
+    from renderer.cli.compare import check_out, input_files, load_atlases, parse_size_range
     from renderer.compare import atlas_label, tone_scene
     from renderer.tonecurve import curve_json
 
-    out_path = check_out(out, what="--out", suffix=".png")
+    out_path = check_out(out, what="--out", suffix=".png", inputs=input_files(scene_file, [atlas] if atlas else []))
     if window != "auto":
         if not window.isdigit() or int(window) < 1 or int(window) % 2 == 0 or int(window) > 255:
             raise InputError(f"--window: {window!r} is not an odd pixel count (allowed: auto, or 1, 3, ..., 255)")

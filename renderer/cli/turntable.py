@@ -63,11 +63,11 @@ def turntable(scene_file, frames, degrees, size, fps, window, out):
     from renderer.scene import load_scene
     from renderer.turntable import flicker, render_turntable
 
-    out_path = Path(out)
-    if out_path.suffix.lower() not in (".gif", ".mp4"):
-        raise InputError(f"--out: {out!r} is not a .gif or .mp4 file name (allowed: *.gif, *.mp4)")
-    if not out_path.parent.exists():
-        raise InputError(f"--out: directory '{out_path.parent}' does not exist")
+    from hatchgen.io.atomic import check_output_file
+    from renderer.cli.render import scene_inputs
+
+    out_path = check_output_file(out, what="--out", suffixes=(".gif", ".mp4"),
+                                 inputs=[scene_file] if scene_file else [])
     if out_path.suffix.lower() == ".mp4":
         try:
             import imageio_ffmpeg  # noqa: F401
@@ -76,6 +76,7 @@ def turntable(scene_file, frames, degrees, size, fps, window, out):
                              "or pip install imageio-ffmpeg)") from None
     overrides = {"output.size": parse_size(size)} if size else None
     scene = load_scene(scene_file, overrides=overrides)
+    check_output_file(out_path, what="--out", suffixes=(".gif", ".mp4"), inputs=scene_inputs(scene))
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm
