@@ -14,24 +14,10 @@ SIZE_RANGE = (16, 2048)  # the 4x artifact reference must fit GL's 8192 limit of
 
 
 def parse_size_range(text: str, lo: int, hi: int, *, what: str = "--size") -> list:
-    """``"WxH"`` -> [W, H] with each side in ``lo..hi``; InputError otherwise.
+    """``"WxH"`` -> [W, H] with each side in ``lo..hi``: :func:`renderer.cli.render.parse_size`."""
+    from renderer.cli.render import parse_size
 
-    Examples
-    --------
-    >>> parse_size_range("128x64", 16, 2048)
-    [128, 64]
-    >>> parse_size_range("8x8", 16, 2048)
-    Traceback (most recent call last):
-    ...
-    hatchgen.errors.InputError: --size: '8x8' is out of range (allowed: WxH with each side 16..2048)
-    """
-    parts = str(text).lower().split("x")
-    if len(parts) != 2 or not all(p.isdigit() for p in parts):
-        raise InputError(f"{what}: {text!r} is not WxH (allowed: e.g. 512x512, each side {lo}..{hi})")
-    size = [int(p) for p in parts]
-    if not all(lo <= v <= hi for v in size):
-        raise InputError(f"{what}: {text!r} is out of range (allowed: WxH with each side {lo}..{hi})")
-    return size
+    return parse_size(text, lo, hi, what=what)
 
 
 def check_out(path, *, what: str, suffix: str, inputs=()) -> Path:

@@ -13,18 +13,25 @@ from renderer.scene import MODES, SHADERS
 __all__ = ["render", "parse_size", "write_png", "scene_inputs"]
 
 
-def parse_size(text: str) -> list:
-    """``"WxH"`` -> [W, H].
+def parse_size(text: str, lo: int = 1, hi: int = 8192, *, what: str = "--size") -> list:
+    """``"WxH"`` -> [W, H] with each side in ``lo..hi`` (surrounding blanks ignored); InputError otherwise.
 
     Examples
     --------
     >>> parse_size("640x480")
     [640, 480]
+    >>> parse_size("8x8", 16, 2048)
+    Traceback (most recent call last):
+    ...
+    hatchgen.errors.InputError: --size: '8x8' is out of range (allowed: WxH with each side 16..2048)
     """
-    parts = str(text).lower().split("x")
-    if len(parts) != 2 or not all(p.isdigit() for p in parts) or not all(1 <= int(p) <= 8192 for p in parts):
-        raise InputError(f"--size: {text!r} is not WxH (allowed: e.g. 1024x1024, each side 1..8192)")
-    return [int(parts[0]), int(parts[1])]
+    parts = str(text).strip().lower().split("x")
+    if len(parts) != 2 or not all(p.isdigit() for p in parts):
+        raise InputError(f"{what}: {text!r} is not WxH (allowed: e.g. 1024x1024, each side {lo}..{hi})")
+    size = [int(p) for p in parts]
+    if not all(lo <= v <= hi for v in size):
+        raise InputError(f"{what}: {text!r} is out of range (allowed: WxH with each side {lo}..{hi})")
+    return size
 
 
 def write_png(path: Path, image) -> Path:
