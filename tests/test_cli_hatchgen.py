@@ -187,7 +187,6 @@ def run(*args, cwd):
     return subprocess.run([str(HATCHGEN), *args], cwd=cwd, capture_output=True, text=True, timeout=60)
 
 
-@pytest.mark.skipif(not HATCHGEN.exists(), reason="console script not installed in .venv")
 @pytest.mark.parametrize("args, flag", [
     (["atlas", "--style", "crosshatch", "--size", "100", "--out", "out"], "--size"),
     (["atlas", "--tones", "4", "--targets", "0.5,0.4,0.6,0.7", "--out", "out"], "--targets"),
@@ -202,7 +201,6 @@ def test_subprocess_errors(tmp_path, args, flag):
     assert tree(tmp_path) == []
 
 
-@pytest.mark.skipif(not HATCHGEN.exists(), reason="console script not installed in .venv")
 def test_subprocess_corrupt_atlas_json(tmp_path):
     (tmp_path / "a.json").write_text('{"format": "hatchgen-atlas", "version": 1, "size": 64, "tones": 2}')
     proc = run("measure", "a.json", cwd=tmp_path)
@@ -211,16 +209,6 @@ def test_subprocess_corrupt_atlas_json(tmp_path):
     assert tree(tmp_path) == ["a.json"]
 
 
-def _real_styles():
-    try:
-        from hatchgen.styles import make_strokes  # noqa: F401
-        import hatchgen.tam  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-@pytest.mark.skipif(not HATCHGEN.exists() or not _real_styles(), reason="generator not available")
 def test_real_atlas_byte_identical_across_processes(tmp_path):
     for d in ("a", "b"):
         proc = run("atlas", "--style", "crosshatch", "--size", "64", "--seed", "3", "--out", d, cwd=tmp_path)

@@ -22,7 +22,7 @@ from hatchgen.atlas import Atlas
 from hatchgen.errors import InputError
 from hatchgen.mips import box_chain
 from renderer import reference as ref
-from renderer.meshes.mesh import Mesh, build_mesh
+from renderer.meshes.mesh import Mesh
 from renderer.meshes.primitives import quad, sphere
 from renderer.scene import parse_scene
 

@@ -16,7 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from renderer import reference as ref
-from test_hardcases_gl import COLOUR_TOL, Checked, flat_tone_atlas, reference_basic, reference_vectors, scene
+from test_hardcases_gl import COLOUR_TOL, Checked, flat_tone_atlas, reference_vectors, scene
 
 
 @pytest.fixture(scope="module")

@@ -59,7 +59,7 @@ def test_done_criteria_large(style, size):
 
 
 def test_official_measure_agrees_when_available():
-    measure = pytest.importorskip("hatchgen.measure")
+    from hatchgen import measure
     a = make_atlas("crosshatch", size=64)
     m = measure.measure_atlas(a)
     assert m["monotone"] and m["nesting_loss"] <= 0.01 and m["mip_drift_ge4"] <= 0.03

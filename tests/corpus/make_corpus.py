@@ -177,7 +177,7 @@ def atlas_files() -> dict:
     from hatchgen.tam import make_atlas
 
     with tempfile.TemporaryDirectory() as tmp:
-        json_path = write_atlas(make_atlas("crosshatch", size=32, tones=2, mips="none", seed=0), tmp, name="good")
+        write_atlas(make_atlas("crosshatch", size=32, tones=2, mips="none", seed=0), tmp, name="good")
         root = Path(tmp)
         files = {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
     doc = json.loads(files["good.json"])
