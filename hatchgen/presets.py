@@ -36,7 +36,7 @@ import numpy as np
 from hatchgen.errors import InputError
 
 __all__ = ["GENERATED", "GENERATOR_VERSION", "GENERATED_PRESETS", "HANDDRAWN_PRESETS", "SEED_KEYS",
-           "load_atlas", "load_ramp", "cache_root", "atlas_key", "ramp_key", "handdrawn_dir"]
+           "load_atlas", "load_ramp", "load_threshold", "cache_root", "atlas_key", "ramp_key", "handdrawn_dir"]
 
 GENERATED: list = []
 GENERATOR_VERSION = "hatchgen-presets-1"
@@ -234,3 +234,54 @@ def load_ramp(kind, *, cache_dir=None, **options) -> np.ndarray:
     np.save(buf, ramp, allow_pickle=False)
     atomic_write_bytes(path, buf.getvalue())
     return ramp
+
+
+#: bump when hatchgen.threshold changes what it computes
+THRESHOLD_VERSION = "threshold-2"
+
+
+def load_threshold(atlas, *, calibrate: str = "nearest", cache_dir=None) -> tuple:
+    """:func:`hatchgen.threshold.threshold_levels` of ``atlas``, cached on disk as ``.npz`` (no pickle).
+
+    The key is a SHA-256 of the atlas's pixels, its seed, the calibration and
+    :data:`THRESHOLD_VERSION`, so any atlas (preset, imported or in memory) is cached.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from hatchgen.atlas import Atlas
+    >>> from hatchgen.mips import box_chain
+    >>> tiles = np.full((2, 8, 8), 255, np.uint8); tiles[1, :, ::2] = 0
+    >>> a = Atlas(levels=box_chain(tiles), style="crosshatch", targets=(0, .5), mips="box", seed=0)
+    >>> d = tempfile.mkdtemp()
+    >>> first, again = load_threshold(a, cache_dir=d), load_threshold(a, cache_dir=d)
+    >>> all(np.array_equal(x, y) for x, y in zip(first, again)), [lv.shape for lv in again][:2]
+    (True, [(8, 8, 2), (4, 4, 2)])
+    """
+    import hashlib
+
+    from hatchgen.io.atomic import atomic_write_bytes, check_writable_dir
+    from hatchgen.threshold import threshold_levels
+
+    digest = hashlib.sha256(f"{THRESHOLD_VERSION}|{calibrate}|{atlas.seed}".encode())
+    for level in atlas.levels:
+        digest.update(repr(level.shape).encode())
+        digest.update(np.ascontiguousarray(level).tobytes())
+    key = f"threshold-{calibrate}-{digest.hexdigest()[:24]}"
+    root = cache_root(cache_dir)
+    path = root / f"{key}.npz"
+    if path.is_file():
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                levels = tuple(data[f"level{i}"] for i in range(atlas.n_levels))
+            if all(lv.shape[:2] == al.shape[1:] for lv, al in zip(levels, atlas.levels)):
+                return levels
+        except (OSError, ValueError, KeyError):
+            pass
+    levels = threshold_levels(atlas, calibrate=calibrate)
+    GENERATED.append(key)
+    check_writable_dir(root, what="cache directory")
+    buf = io.BytesIO()
+    np.savez(buf, **{f"level{i}": lv for i, lv in enumerate(levels)})
+    atomic_write_bytes(path, buf.getvalue())
+    return levels

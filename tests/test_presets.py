@@ -169,3 +169,24 @@ def test_two_processes_generating_the_same_entry(tmp_path):
     entries = list(tmp_path.iterdir())
     assert len(entries) == 1 and not entries[0].name.startswith(".")  # one entry, no temporary leftovers
     assert read_atlas(entries[0] / "crosshatch.json").tones == 4
+
+
+def test_threshold_textures_are_cached_by_atlas_content(tmp_path):
+    """A threshold texture is built once per atlas and calibration (the bilinear one takes seconds)."""
+    import numpy as np
+
+    from hatchgen import presets
+    from hatchgen.tam import make_atlas
+
+    atlas = make_atlas("bricks", size=32)
+    start = len(presets.GENERATED)
+    first = presets.load_threshold(atlas, cache_dir=tmp_path)
+    again = presets.load_threshold(atlas, cache_dir=tmp_path)
+    assert len(presets.GENERATED) == start + 1                       # the second call read the file
+    assert all(np.array_equal(a, b) for a, b in zip(first, again))
+    other = presets.load_threshold(make_atlas("bricks", size=32, seed=1), cache_dir=tmp_path)
+    assert len(presets.GENERATED) == start + 2 and not np.array_equal(other[0], first[0])  # content-keyed
+    (cached,) = [p for p in tmp_path.iterdir() if p.name.startswith(presets.GENERATED[start])]
+    cached.write_bytes(b"not an npz")                                # a corrupt entry is rebuilt, not trusted
+    rebuilt = presets.load_threshold(atlas, cache_dir=tmp_path)
+    assert len(presets.GENERATED) == start + 3 and np.array_equal(rebuilt[0], first[0])

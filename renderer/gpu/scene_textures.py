@@ -53,10 +53,10 @@ class SceneTextures:
         if key not in self.cache:
             self.cache[("keep", id(atlas))] = atlas  # keep it alive so its id stays unique
             if layout == "threshold":
-                from hatchgen.threshold import threshold_levels
+                from hatchgen.presets import load_threshold
                 from renderer.gpu.threshold import upload_threshold
 
-                self.cache[key] = upload_threshold(self.ctx, threshold_levels(
+                self.cache[key] = upload_threshold(self.ctx, load_threshold(
                     atlas, calibrate=self.scene.style.threshold_calibration))
             else:
                 upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
