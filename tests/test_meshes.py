@@ -303,3 +303,21 @@ def test_two_million_triangles_vectorized():
     assert data.shape == (len(positions), 8) and indices.shape == (6_000_000,)
     assert np.isfinite(data).all()
     assert elapsed < 15.0, elapsed
+
+
+def test_obj_faces_referencing_missing_texture_coordinates_are_rejected(tmp_path):
+    """trimesh silently drops uv indices past the vt list (found by an external review): now bad input."""
+    import pytest
+
+    from hatchgen.errors import InputError
+    from renderer.meshes import load_mesh
+
+    verts = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n"
+    (tmp_path / "missing.obj").write_text(verts + "f 1/2/1 2/3/1 3/4/1\n")
+    (tmp_path / "past.obj").write_text(verts + "vt 0 0\nvt 1 0\nf 1/1/1 2/2/1 3/3/1\n")
+    (tmp_path / "ok.obj").write_text(verts + "vt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\nf -3/-3 -2/-2 -1/-1\nf 1//1 2//1 3//1\n")
+    with pytest.raises(InputError, match="texture coordinate 2 of 0"):
+        load_mesh(str(tmp_path / "missing.obj"))
+    with pytest.raises(InputError, match="texture coordinate 3 of 2"):
+        load_mesh(str(tmp_path / "past.obj"))
+    assert load_mesh(str(tmp_path / "ok.obj")).faces.shape[1] == 3

@@ -81,10 +81,30 @@ def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source"):
     return _load_file(path, label)
 
 
+def _check_obj_texcoords(path: Path, where: str) -> None:
+    """Faces of an OBJ that reference texture coordinates past the ``vt`` list are bad input (trimesh
+    silently drops the uv); the same rule as for vertex indices."""
+    import re
+
+    data = path.read_bytes()
+    faces = b"\n".join(re.findall(rb"(?m)^f[ \t]+([^\r\n]*)", data))
+    refs = re.findall(rb"\d+/(-?\d+)", faces)
+    if not refs:
+        return
+    count = len(re.findall(rb"(?m)^vt[ \t]", data))
+    idx = np.array(refs).astype(np.int64)
+    bad = idx[(idx == 0) | (idx > count) | (idx < -count)]
+    if bad.size:
+        allowed = f"1..{count} or -{count}..-1" if count else "no texture indices: the file has no vt lines"
+        raise InputError(f"{where}: a face references texture coordinate {int(bad[0])} of {count} (allowed: {allowed})")
+
+
 def _load_file(path, label):
     import trimesh
 
     where = f"{label}: {str(path)!r}"
+    if path.suffix.lower() == ".obj":
+        _check_obj_texcoords(path, where)
     try:
         loaded = trimesh.load(str(path), process=False)
     except ImportError:
