@@ -36,3 +36,13 @@ def gl_ctx(gl_session):
     assert gl_session.error == "GL_NO_ERROR", "GL error pending before the test"
     yield gl_session
     assert gl_session.error == "GL_NO_ERROR", "GL error left by the test"
+
+
+@pytest.fixture(scope="module")
+def renderer(gl_session):
+    """A Renderer on the suite's one context, per test module (its caches are released after the module)."""
+    from renderer.pipeline import Renderer
+
+    r = Renderer(gl_session)
+    yield r
+    r.release()

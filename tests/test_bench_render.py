@@ -5,19 +5,9 @@ import csv
 import io
 
 import numpy as np
-import pytest
 
 from renderer import bench as rb
 from renderer import bench_costs as rc
-
-
-@pytest.fixture(scope="module")
-def renderer(gl_session):
-    from renderer.pipeline import Renderer
-
-    r = Renderer(gl_session)
-    yield r
-    r.release()
 
 
 def small(size=64, samples=0, **changes):

@@ -65,15 +65,6 @@ def test_contact_sheet_title_and_errors():
 
 
 # -- compare on a tiny scene -------------------------------------------------
-@pytest.fixture(scope="module")
-def renderer(gl_session):
-    from renderer.pipeline import Renderer
-
-    r = Renderer(gl_session)
-    yield r
-    r.release()
-
-
 def tiny_sphere(size=64):
     from renderer.compare import tone_scene
 

@@ -13,15 +13,6 @@ from renderer.scene import effects, load_scene, parse_scene
 SCENES = Path(__file__).resolve().parents[1] / "assets" / "scenes"
 
 
-@pytest.fixture(scope="module")
-def renderer(gl_session):
-    from renderer.pipeline import Renderer
-
-    r = Renderer(gl_session)
-    yield r
-    r.release()
-
-
 def scene(**changes):
     base = {"output.size": [128, 128], "output.samples": 0, "mesh.source": "teapot", "mesh.tessellation": 4,
             "camera.r": 3.2, "style.atlas_size": 64}
@@ -283,6 +274,16 @@ def _folded_strip(depth: float, *, occluder: float | None = None):
                 faces=np.array(faces, np.int64))
 
 
+def _crease_scene(*, samples):
+    """Hull outline with red ink over a white, unlit (ambient-only) basic surface, camera down the crease."""
+    return parse_scene({}).replace(**{
+        "output.size": [192, 192], "output.samples": samples, "style.shader": "basic", "style.highlights": False,
+        "style.outline": "hull", "style.outline_width": 3.0, "style.crease_angle": 20.0,
+        "style.ink": [1.0, 0.0, 0.0], "camera.theta": 1.5707963, "camera.phi": 1.5707963, "camera.r": 2.4,
+        "light.directional": [0.0, 0.0, 1.0], "material.ambient": [1.0, 1.0, 1.0],
+        "material.diffuse": [0.0, 0.0, 0.0], "material.specular": [0.0, 0.0, 0.0]})
+
+
 @pytest.mark.parametrize("depth", [0.7, -0.7, 0.15])   # valley (faces ~50 deg to the view plane), ridge, shallow
 def test_hull_crease_line_is_solid_along_the_crease(renderer, gl_ctx, depth):
     """The crease line is not dotted: every pixel along the middle of a known crease is ink.
@@ -290,12 +291,7 @@ def test_hull_crease_line_is_solid_along_the_crease(renderer, gl_ctx, depth):
     Before the lines were lifted towards the eye (a fixed NDC bias of 2e-4), the faces of a valley crease
     rose in front of the line within its width and most of it lost the depth test.
     """
-    s = parse_scene({}).replace(**{
-        "output.size": [192, 192], "output.samples": 4, "style.shader": "basic", "style.highlights": False,
-        "style.outline": "hull", "style.outline_width": 3.0, "style.crease_angle": 20.0,
-        "style.ink": [1.0, 0.0, 0.0], "camera.theta": 1.5707963, "camera.phi": 1.5707963, "camera.r": 2.4,
-        "light.directional": [0.0, 0.0, 1.0], "material.ambient": [1.0, 1.0, 1.0],
-        "material.diffuse": [0.0, 0.0, 0.0], "material.specular": [0.0, 0.0, 0.0]})
+    s = _crease_scene(samples=4)
     image = renderer.render(s, mesh=_folded_strip(depth)).astype(int)
     red = (image[..., 0] > 160) & (image[..., 1] < 90) & (image[..., 2] < 90)
     column = red[:, 94:98]                                   # the crease projects onto x = 0: the centre column
@@ -309,12 +305,7 @@ def test_hull_crease_line_is_solid_along_the_crease(renderer, gl_ctx, depth):
 
 def test_hull_crease_line_stays_hidden_behind_an_occluder(renderer, gl_ctx):
     """The lift towards the eye is a few line widths, not more: a card 0.25 in front still hides the crease."""
-    s = parse_scene({}).replace(**{
-        "output.size": [192, 192], "output.samples": 0, "style.shader": "basic", "style.highlights": False,
-        "style.outline": "hull", "style.outline_width": 3.0, "style.crease_angle": 20.0,
-        "style.ink": [1.0, 0.0, 0.0], "camera.theta": 1.5707963, "camera.phi": 1.5707963, "camera.r": 2.4,
-        "light.directional": [0.0, 0.0, 1.0], "material.ambient": [1.0, 1.0, 1.0],
-        "material.diffuse": [0.0, 0.0, 0.0], "material.specular": [0.0, 0.0, 0.0]})
+    s = _crease_scene(samples=0)
     image = renderer.render(s, mesh=_folded_strip(0.3, occluder=0.1)).astype(int)
     red = (image[..., 0] > 160) & (image[..., 1] < 90) & (image[..., 2] < 90)
     behind = red[80:112, 94:98]                          # the crease's middle, behind the card

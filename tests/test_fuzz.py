@@ -211,10 +211,9 @@ def _cli_exit(args, tmp_path):
     return main([*args, "--out", str(out)]), out
 
 
-@settings(max_examples=budget(50), **FUZZ)
-@given(args=atlas_args())
-def test_fuzz_atlas_cli_exits_0_or_2(args, tmp_path, capsys):
-    code, out = _cli_exit(["atlas", *args], tmp_path)
+def _check_cli(command, args, tmp_path, capsys, written):
+    """Exit 0 with every ``written`` glob present, or exit 2 with one stderr line and no files left."""
+    code, out = _cli_exit([command, *args], tmp_path)
     _, err = capsys.readouterr()
     event(f"exit {code}")
     assert code in (0, 2), err
@@ -222,21 +221,19 @@ def test_fuzz_atlas_cli_exits_0_or_2(args, tmp_path, capsys):
         assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
         assert not out.exists() or not any(out.iterdir()), "a failed run left files"
     else:
-        assert any(out.glob("*.json")) and any(out.glob("*.ktx2"))
+        assert all(any(out.glob(pattern)) for pattern in written)
+
+
+@settings(max_examples=budget(50), **FUZZ)
+@given(args=atlas_args())
+def test_fuzz_atlas_cli_exits_0_or_2(args, tmp_path, capsys):
+    _check_cli("atlas", args, tmp_path, capsys, ("*.json", "*.ktx2"))
 
 
 @settings(max_examples=budget(60), **FUZZ)
 @given(args=ramp_args())
 def test_fuzz_ramp_cli_exits_0_or_2(args, tmp_path, capsys):
-    code, out = _cli_exit(["ramp", *args], tmp_path)
-    _, err = capsys.readouterr()
-    event(f"exit {code}")
-    assert code in (0, 2), err
-    if code == 2:
-        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
-        assert not out.exists() or not any(out.iterdir()), "a failed run left files"
-    else:
-        assert any(out.glob("*.png")) and any(out.glob("*.json"))
+    _check_cli("ramp", args, tmp_path, capsys, ("*.png", "*.json"))
 
 
 # ------------------------------------------------------------------ mesh loader

@@ -12,15 +12,6 @@ from renderer import reference as ref
 from renderer.scene import parse_scene
 
 
-@pytest.fixture(scope="module")
-def renderer(gl_session):
-    from renderer.pipeline import Renderer
-
-    r = Renderer(gl_session)
-    yield r
-    r.release()
-
-
 def synthetic_atlas(size=64, tones=5):
     """Vertical stripes whose width grows with the tone (tone 0 = paper)."""
     x = np.arange(size)[None, :]

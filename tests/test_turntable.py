@@ -8,15 +8,6 @@ from click.testing import CliRunner
 from renderer import turntable as tt
 
 
-@pytest.fixture(scope="module")
-def renderer(gl_session):
-    from renderer.pipeline import Renderer
-
-    r = Renderer(gl_session)
-    yield r
-    r.release()
-
-
 def scene(**changes):
     from renderer.bench import base_scene
 
