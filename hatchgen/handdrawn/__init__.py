@@ -26,7 +26,7 @@ from hatchgen.errors import InputError
 from .calibrate import calibrate_tone, choose_sources, darkness, enforce_level_order, nesting_loss
 from .calibrate import contrast_levels as _contrast_levels
 from .load import load_sources
-from .seams import make_tileable, resample_periodic, seam_ratio
+from .seams import make_tileable, quietest_roll, resample_periodic, seam_ratio
 
 __all__ = ["import_tones", "default_targets", "SEAM_FIX_ABOVE", "LICENCE_NOTE"]
 
@@ -201,6 +201,15 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
                 c["darkness_before"] = c0["darkness_before"]
             for row in seam_rows:
                 row[1] = True
+    worst = max(seam_ratio(c) for c in calibrated)
+    if seamless and worst > SEAM_FIX_ABOVE:
+        # sparse or noisy tiles: the wrap border can still be a busier line than average; a cyclic shift
+        # of the whole stack moves it onto the quietest line pair (keeps tileability, nesting and means)
+        dy, dx = quietest_roll(np.stack(calibrated))
+        rolled = [np.roll(c, (-dy, -dx), axis=(0, 1)) for c in calibrated]
+        if max(seam_ratio(c) for c in rolled) < worst - 1e-9:
+            calibrated = rolled
+            fixed.append(f"shifted all tones by ({dx}, {dy}) px so the wrap border lies on the quietest lines")
     if any(r[1] for r in seam_rows):
         fixed.append("made tileable (seam ratio > %.1f): %s" % (SEAM_FIX_ABOVE, ", ".join(
             f"tone {t}" for t, r in enumerate(seam_rows) if r[1])) + ("; one shared cut after calibration"

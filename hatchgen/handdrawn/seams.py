@@ -159,3 +159,29 @@ def resample_periodic(tile: np.ndarray, side: int) -> np.ndarray:
     box = (pad_x, pad_y, pad_x + w, pad_y + h)
     out = np.asarray(image.resize((side, side), Image.Resampling.LANCZOS, box=box), dtype=np.float64)
     return np.clip(out, 0.0, 1.0)
+
+
+def quietest_roll(tiles) -> tuple:
+    """The cyclic shift ``(dy, dx)`` that puts the wrap border of a tileable stack on its quietest lines.
+
+    A shift of the whole stack changes no pixel's neighbours except which line pair is the border, so it
+    keeps tiles seamless, nested and on target; it only picks, per direction, the line pair whose worst
+    (over tones) difference relative to that tone's other line pairs is smallest.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.zeros((1, 4, 8)); t[0, :, 3:] = 1.0      # one hard edge, between columns 2 and 3
+    >>> quietest_roll(t)[1] != 5                          # not the shift that puts that edge on the border
+    True
+    """
+    f = np.asarray(tiles, dtype=np.float64)
+    shift = []
+    for axis in (1, 2):  # rows (dy), then columns (dx)
+        # pair k = (line k-1, line k), cyclic; rolling by -k makes pair k the wrap border
+        pairs = np.abs(f - np.roll(f, 1, axis=axis)).mean(axis=3 - axis)  # (T, n)
+        total = pairs.sum(axis=1, keepdims=True)
+        others = (total - pairs) / max(pairs.shape[1] - 1, 1)
+        ratio = np.where(others > 1e-12, pairs / np.maximum(others, 1e-12), np.where(pairs > 1e-12, np.inf, 1.0))
+        shift.append(int(np.argmin(ratio.max(axis=0))))
+    return shift[0], shift[1]
