@@ -47,8 +47,10 @@ ALLOWED = GENERATED_PRESETS + HANDDRAWN_PRESETS + tuple(SEED_KEYS)
 
 
 def handdrawn_dir() -> Path:
-    """``<repo>/assets/atlases/handdrawn``, resolved relative to the package."""
-    return Path(__file__).resolve().parents[1] / "assets" / "atlases" / "handdrawn"
+    """The shipped hand-drawn sets (the data package ``hatchgen.assets``; see :mod:`hatchgen.resources`)."""
+    from hatchgen.resources import handdrawn_dir as shipped
+
+    return shipped()
 
 
 def cache_root(cache_dir=None) -> Path:

@@ -63,7 +63,9 @@ def tone_scene(path=None, *, overrides=None):
     from renderer.scene import load_scene, parse_scene
 
     if path is None:
-        default = Path(__file__).resolve().parents[1] / "assets" / "scenes" / "sphere_tone.toml"
+        from renderer.resources import scene_path
+
+        default = scene_path("sphere_tone")
         if not default.is_file():
             scene = parse_scene(SPHERE_TONE)
             return scene.replace(**overrides) if overrides else scene

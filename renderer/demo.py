@@ -26,7 +26,7 @@ SHOTS = {
                            "parts.spout": {"atlas": "bricks", "uv_scale": [3.0, 3.0]},
                            "parts.handle": {"atlas": "bricks", "uv_scale": [3.0, 1.5]}},
 }
-SCENE = Path(__file__).resolve().parents[1] / "assets" / "scenes" / "teapot_penink.toml"
+SCENE = "teapot_penink"   # a shipped scene (renderer/resources.py)
 
 
 def main(argv=None) -> int:

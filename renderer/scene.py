@@ -278,7 +278,10 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
 
 
 def load_scene(path: str | Path | None = None, *, overrides: dict | None = None) -> Scene:
-    """Read a scene TOML file (``None``: all defaults) and apply ``{"section.key": value}`` overrides.
+    """Read a scene (``None``: all defaults) and apply ``{"section.key": value}`` overrides.
+
+    ``path`` is a ``.toml`` file, or the name of a shipped scene (``hatchrender scenes`` lists them;
+    :func:`renderer.resources.scene_names`) when no file of that name exists.
 
     Examples
     --------
@@ -290,11 +293,14 @@ def load_scene(path: str | Path | None = None, *, overrides: dict | None = None)
     if path is None:
         scene = parse_scene({})
     else:
-        path = Path(path)
+        path = _scene_file(path)
         try:
             text = path.read_text(encoding="utf-8")
         except FileNotFoundError:
-            raise InputError(f"SCENE: '{path}' does not exist (allowed: a .toml scene file)") from None
+            from renderer.resources import scene_names
+
+            raise InputError(f"SCENE: '{path}' does not exist (allowed: a .toml scene file, "
+                             f"or a shipped scene: {', '.join(scene_names())})") from None
         except (OSError, UnicodeDecodeError) as exc:
             raise InputError(f"SCENE: '{path}' cannot be read ({exc})") from None
         try:
@@ -303,3 +309,13 @@ def load_scene(path: str | Path | None = None, *, overrides: dict | None = None)
             raise InputError(f"SCENE: '{path}' is not valid TOML ({exc})") from None
         scene = parse_scene(data, base_dir=path.resolve().parent)
     return scene.replace(**overrides) if overrides else scene
+
+
+def _scene_file(spec) -> Path:
+    """A scene argument as a file: an existing path, else a shipped scene's file by name."""
+    from renderer.resources import scene_names, scene_path
+
+    path = Path(spec)
+    if not path.exists() and path.suffix == "" and str(spec) in scene_names():
+        return scene_path(str(spec))
+    return path

@@ -15,9 +15,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from renderer.resources import shader_dir
+
 __all__ = ["compose", "FEATURES", "SHADER_FEATURES", "SHADER_DIR", "ShaderCompositionError", "MAX_INCLUDE_DEPTH"]
 
-SHADER_DIR = Path(__file__).resolve().parent.parent / "shaders"
+SHADER_DIR = shader_dir()
 MAX_INCLUDE_DEPTH = 8
 
 #: Every feature name the renderer knows: name -> (kind, meaning). ``shader`` features

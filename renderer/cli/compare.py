@@ -105,7 +105,9 @@ def compare(scene_file, atlases, modes, size, out, metrics):
         overrides["output.size"] = parse_size_range(size, *SIZE_RANGE)
     elif scene_file is None:
         overrides["output.size"] = [512, 512]
-    default = Path(__file__).resolve().parents[2] / "assets" / "scenes" / "teapot_penink.toml"
+    from renderer.resources import scene_path
+
+    default = scene_path("teapot_penink")
     scene = load_scene(scene_file if scene_file is not None or not default.is_file() else default,
                        overrides=overrides)
     if size is None and not all(SIZE_RANGE[0] <= v <= SIZE_RANGE[1] for v in scene.output.size):

@@ -36,10 +36,11 @@ import numpy as np
 from hatchgen.errors import InputError
 from renderer.meshes.mesh import Mesh, normalize_to_unit_sphere, orient_faces, safe_normalize
 from renderer.meshes.primitives import grid_faces
+from renderer.resources import mesh_path
 
 __all__ = ["teapot", "read_bpt", "TEAPOT_PATH", "TEAPOT_GROUPS", "bezier_patch"]
 
-TEAPOT_PATH = Path(__file__).resolve().parents[2] / "assets" / "meshes" / "teapot.bpt"
+TEAPOT_PATH = mesh_path("teapot.bpt")
 TEAPOT_GROUPS = {
     "body": np.r_[0:12, 28:32],
     "handle": np.arange(12, 16),
