@@ -136,7 +136,8 @@ class Renderer:
         features = set(effects(scene))
         values = {}
         if fragment == "gbuffer":
-            features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
+            features = ({f for f in features if f.startswith("SHADER_") or f == "MAPPING_OBJECT"}
+                        | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"})
         elif "MODE_ARRAY" in features:
             tones = self._scene_textures(scene).atlas().tones
             values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
@@ -164,8 +165,19 @@ class Renderer:
         _, vbo, ibo, count = self._buffers[mkey]
         vkey = (mkey, id(program))
         if vkey not in self._vaos:
-            self._vaos[vkey] = gp.build_vao(self.ctx, program, vbo, ibo)
+            field = self._field_buffer(mesh) if gp.uses_field(program) else None
+            self._vaos[vkey] = gp.build_vao(self.ctx, program, vbo, ibo, field)
         return self._vaos[vkey], count
+
+    def _field_buffer(self, mesh):
+        """The mesh's direction field (``T T^T`` per vertex) as a vertex buffer, computed once per mesh (disk-cached)."""
+        key = ("field", id(mesh))
+        if key not in self._buffers:
+            from renderer.meshes.directions import direction_field, field_tensor
+
+            vbo = gp.field_buffer(self.ctx, field_tensor(direction_field(mesh)))
+            self._buffers[key] = (mesh, vbo, None, 0)
+        return self._buffers[key][1]
 
     def _scene_textures(self, scene: Scene) -> SceneTextures:
         """The textures ``scene`` samples, made on first use (the draw's atlas override, if any, replaces its own)."""
@@ -294,7 +306,8 @@ class Renderer:
             vao.release()
         for _, vbo, ibo, _ in self._buffers.values():
             vbo.release()
-            ibo.release()
+            if ibo is not None:
+                ibo.release()
         for prog in self._programs.values():
             prog.release()
         release_cached(self._textures)

@@ -33,7 +33,7 @@ from hatchgen.errors import InputError
 from renderer.scene_checks import _boolean, _choice, _fail, _integer, _number, _vector
 from renderer.scene_effects import effects
 from renderer.scene_parts import parse_parts, part_data, replace_part
-from renderer.scene_sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
+from renderer.scene_sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, MAPPINGS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
                                      MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES, THRESHOLD_CALIBRATIONS,
                                      CameraSection, GoochSection, LightSection, MaterialSection, MeshSection,
                                      OutputSection, PartSection, StyleSection)
@@ -228,6 +228,8 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         silhouettes=_boolean("[style].silhouettes", st.get("silhouettes", sd.silhouettes)),
         blend=_boolean("[style].blend", st.get("blend", sd.blend)),
         filter=_choice("[style].filter", st.get("filter", sd.filter), FILTERS),
+        mapping=_choice("[style].mapping", st.get("mapping", sd.mapping), MAPPINGS),
+        stroke_density=_number("[style].stroke_density", st.get("stroke_density", sd.stroke_density), 1e-3, 1e4),
         uv_scale=uv_scale,
         ink=_vector("[style].ink", st.get("ink", sd.ink), 0.0, 1.0),
         paper=_vector("[style].paper", st.get("paper", sd.paper), 0.0, 1.0),

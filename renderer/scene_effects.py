@@ -46,6 +46,8 @@ def effects(scene) -> frozenset:
             out.add("BLEND")
         if st.mode != "seed" and st.direction != "uv":
             out.add(f"DIRECTION_{st.direction.upper()}")
+        if st.mode != "seed" and st.mapping == "object" and st.direction != "screen":
+            out.add("MAPPING_OBJECT")
     if st.paper_texture == "grain":
         out.add("PAPER_GRAIN")
     if scene.parts:

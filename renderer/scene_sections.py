@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
+__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "MAPPINGS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
            "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection", "MaterialSection",
            "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection", "OutputSection",
            "SECTIONS", "MATERIAL_KEYS"]
@@ -23,7 +23,8 @@ __all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRE
 SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch", "flat")
 MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
-DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
+DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: the mapping's axes, the mesh's field, the page
+MAPPINGS = ("object", "uv")                         # atlas coordinates: object-space projections, the mesh's uv
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
 #: [style] keys that belong to the whole frame, not to one mesh part
@@ -81,7 +82,9 @@ class StyleSection:
     silhouettes: bool = True
     blend: bool = True
     filter: str = "trilinear"
-    uv_scale: tuple = (1.0, 1.0)        # a number or [u, v] in the file
+    mapping: str = "object"             # object: blended projections at stroke_density | uv: mesh uv x uv_scale
+    stroke_density: float = 2.0         # mapping = "object": atlas tiles per unit length (mesh radius = 1)
+    uv_scale: tuple = (1.0, 1.0)        # mapping = "uv": a number or [u, v] in the file
     ink: tuple = (0.0, 0.0, 0.0)
     paper: tuple = (1.0, 1.0, 1.0)
     tones: int = 5                      # generated atlases

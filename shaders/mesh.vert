@@ -8,6 +8,12 @@ uniform vec2 uUvScale;
 out vec3 vPosition;
 out vec3 vNormal;
 out vec2 vUv;
+#ifdef DIRECTION_SURFACE
+in vec3 in_field_diagonal;       // the mesh's direction field as T T^T (renderer.meshes.directions)
+in vec3 in_field_off_diagonal;
+out vec3 vFieldDiagonal;
+out vec3 vFieldOffDiagonal;
+#endif
 
 #if !defined FRAGMENT_LIGHTING && (defined SHADER_BASIC || defined SHADER_TOON || defined SHADER_PENINK)
 #define VERTEX_LIGHTING
@@ -24,6 +30,10 @@ void main() {
     vPosition = in_position;
     vNormal = in_normal;
     vUv = in_texcoord_0 * uUvScale;
+#ifdef DIRECTION_SURFACE
+    vFieldDiagonal = in_field_diagonal;
+    vFieldOffDiagonal = in_field_off_diagonal;
+#endif
     gl_Position = uViewProjection * vec4(in_position, 1.0);
 #ifdef VERTEX_LIGHTING
     // no face normal per vertex: a zero normal falls back to the view direction

@@ -11,7 +11,9 @@
 #ifdef MODE_THRESHOLD
 #include <threshold_pars>
 #endif
-#if defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
+#ifdef MAPPING_OBJECT
+#include <mapping_pars>
+#elif defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
 #include <direction_pars>
 #endif
 #ifdef SILHOUETTES
@@ -24,7 +26,9 @@ out vec4 fragColor;
 
 void main() {
 #include <terms>
-#if defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
+#ifdef MAPPING_OBJECT
+    set_mapping(vPosition, safe_normalize(vNormal, vec3(0.0, 1.0, 0.0)));
+#elif defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
     set_direction(vPosition, safe_normalize(vNormal, vec3(0.0, 1.0, 0.0)), vUv);
 #endif
 #ifdef MODE_ARRAY

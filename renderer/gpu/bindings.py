@@ -34,7 +34,7 @@ def uniform_values(scene, setup: dict) -> dict:
         "uGlobalAmbient": li.ambient, "uInk": st.ink, "uPaper": st.paper,
         "uCool": scene.gooch.cool, "uWarm": scene.gooch.warm, "uAlpha": scene.gooch.alpha,
         "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
-        "uScreenTile": st.atlas_size / st.uv_scale[0],
+        "uScreenTile": st.atlas_size / st.uv_scale[0], "uStrokeDensity": st.stroke_density,
     }
 
 

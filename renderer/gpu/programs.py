@@ -47,8 +47,18 @@ def mesh_buffers(ctx, mesh) -> tuple:
     return ctx.buffer(vertices.tobytes()), ctx.buffer(indices.tobytes()), int(indices.size)
 
 
-def build_vao(ctx, program, vbo, ibo):
-    """A VAO over the interleaved buffer; attributes the compiler stripped become padding."""
+def uses_field(program) -> bool:
+    """Whether ``program`` reads the mesh's direction field (``in_field_*`` attributes, DIRECTION_SURFACE)."""
+    return program.get("in_field_diagonal", None) is not None or program.get("in_field_off_diagonal", None) is not None
+
+
+def field_buffer(ctx, field_tensor):
+    """A float32 vertex buffer of the direction field's ``T T^T`` (N, 6): xx, yy, zz, xy, yz, xz."""
+    return ctx.buffer(np.ascontiguousarray(field_tensor, dtype=np.float32).tobytes())
+
+
+def build_vao(ctx, program, vbo, ibo, field_vbo=None):
+    """A VAO over the interleaved buffer (+ the field buffer); attributes the compiler stripped become padding."""
     parts, names = [], []
     for name, fmt, pad in (("in_position", "3f", "12x"), ("in_normal", "3f", "12x"), ("in_texcoord_0", "2f", "8x")):
         if program.get(name, None) is not None:
@@ -56,7 +66,17 @@ def build_vao(ctx, program, vbo, ibo):
             names.append(name)
         else:
             parts.append(pad)
-    return ctx.vertex_array(program, [(vbo, " ".join(parts), *names)], index_buffer=ibo, index_element_size=4)
+    content = [(vbo, " ".join(parts), *names)]
+    if field_vbo is not None:
+        fparts, fnames = [], []
+        for name in ("in_field_diagonal", "in_field_off_diagonal"):
+            if program.get(name, None) is not None:
+                fparts.append("3f")
+                fnames.append(name)
+            else:
+                fparts.append("12x")
+        content.append((field_vbo, " ".join(fparts), *fnames))
+    return ctx.vertex_array(program, content, index_buffer=ibo, index_element_size=4)
 
 
 def set_uniform(program, name: str, value):

@@ -3,7 +3,9 @@
 #ifdef HIGHLIGHTS
     toneNorm *= 1.0 - smoothstep(0.1, 0.3, specTerm);
 #endif
-#if defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
+#if defined MAPPING_OBJECT
+    vec2 thresholdTexel = mapped_2d(uThreshold).rg;
+#elif defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
     vec2 thresholdTexel = directed_2d(uThreshold).rg;
 #else
     vec2 thresholdTexel = texture(uThreshold, vUv).rg;

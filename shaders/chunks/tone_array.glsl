@@ -13,7 +13,9 @@
 #endif
     // hat weights: channel j gets max(0, 1 - |j - toneLocal|) -> mix of floor/floor+1 by fract
     vec4 toneWeights = max(vec4(0.0), 1.0 - abs(vec4(0.0, 1.0, 2.0, 3.0) - toneLocal));
-#if defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
+#if defined MAPPING_OBJECT
+    float intensity = dot(mapped_array(uAtlas, toneLayer), toneWeights);
+#elif defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
     float intensity = dot(directed_array(uAtlas, toneLayer), toneWeights);
 #else
     float intensity = dot(texture(uAtlas, vec3(vUv, toneLayer)), toneWeights);
