@@ -206,8 +206,8 @@ def test_gooch_matches_the_formula(renderer, gl_ctx):
 
 # -- 5. direction ------------------------------------------------------------
 def test_direction_changes_the_lookup_only_when_asked(renderer, gl_ctx):
-    uv = renderer.sources(scene())[1]
-    surface = renderer.sources(scene(**{"style.direction": "surface"}))[1]
+    uv = renderer.sources(scene(**{"style.mapping": "uv"}))[1]
+    surface = renderer.sources(scene(**{"style.direction": "surface", "style.mapping": "uv"}))[1]
     screen = renderer.sources(scene(**{"style.direction": "screen"}))[1]
     assert "textureGrad" not in uv and "set_direction" not in uv
     assert "textureGrad" in surface and "atan" in surface and "uScreenTile" not in surface

@@ -13,13 +13,19 @@ Steps (principal directions as in Rusinkiewicz 2004, smoothed as Hertzmann & Zor
    along its edges (Rusinkiewicz 2004), averaged at the vertices by area: ``M_i``;
 3. its traceless tangent part ``A_i = P M P - tr(P M P)/2 P`` = ``l (e1 e1^T - e2 e2^T)``
    with ``e1`` the direction of largest curvature and ``l`` half the
-   anisotropy; umbilic and flat regions have ``A ~ 0``; a weak default
-   (``FALLBACK`` of the median ``|A|``: strokes around the vertical axis, like
-   contour hatching) is added so they are filled consistently;
-4. smoothed by one implicit heat step of time ``radius^2 / 2`` in world units
-   (``(diag(a) + t L) X = diag(a) A``, ``L`` the graph Laplacian, ``a`` a
-   vertex area proxy), solved by conjugate gradients per component;
-5. ``T`` = the principal eigenvector of the tangent part of the smoothed tensor.
+   anisotropy; umbilic and flat regions have ``A ~ 0``;
+4. combed: ``+A`` and ``-A`` are the two directions of the same cross of
+   principal directions; per vertex the sign agreeing with the smoothed field
+   is kept, starting from a guide (strokes around the vertical axis, like
+   contour hatching), in ``COMB_ITERATIONS`` rounds, so the field does not
+   turn by 90 degrees where the curvatures swap order; the guide is added
+   with weight ``FALLBACK`` of the median ``|A|`` so flat and umbilic
+   regions are filled consistently;
+5. smoothed in space by a Gaussian of sigma ``radius`` in world units
+   (area-weighted normalized convolution on a voxel grid: linear in the
+   vertex count whatever the mesh's resolution), then projected back onto
+   each vertex's tangent plane;
+6. ``T`` = the principal eigenvector of the tangent part of the smoothed tensor.
 
 The shader receives ``T T^T`` per vertex (sign-free, so it interpolates across
 a triangle whatever the signs of its vertices' ``T``).
@@ -32,13 +38,16 @@ import io
 import numpy as np
 
 __all__ = ["direction_field", "compute_direction_field", "field_tensor", "weld_vertices", "curvature_tensors",
-           "FIELD_VERSION", "SMOOTHING_RADIUS", "FALLBACK"]
+           "FIELD_VERSION", "SMOOTHING_RADIUS", "FALLBACK", "COMB_RADIUS", "COMB_ITERATIONS"]
 
-FIELD_VERSION = "1"
+FIELD_VERSION = "2"
 #: smoothing radius in units of the bounding-sphere radius (the mesh fits a unit sphere)
 SMOOTHING_RADIUS = 0.12
 #: weight of the default direction, as a share of the median tensor magnitude
 FALLBACK = 0.05
+#: combing (choosing +A or -A per vertex): smoothing radius and rounds
+COMB_RADIUS = 0.25
+COMB_ITERATIONS = 4
 
 
 def weld_vertices(positions, faces, *, tolerance=1e-9):
@@ -137,34 +146,77 @@ def _default_tensor(positions, normals):
     return t[:, :, None] * t[:, None, :] - b[:, :, None] * b[:, None, :]
 
 
-def _smooth(values, positions, faces, *, radius):
-    """One implicit heat step of time radius^2/2 on each column of ``values`` (V, k)."""
-    from scipy.sparse import coo_matrix, diags
-    from scipy.sparse.linalg import cg
+def _smooth(values, positions, weights, *, radius):
+    """Gaussian smoothing (sigma = ``radius``) of per-vertex ``values`` (V, k) in space, by normalized
+    convolution on a voxel grid of cell ``radius / 2``: splat ``weights * values`` and ``weights``
+    trilinearly, blur both, read both back at the vertices, divide.
 
-    nv = len(positions)
-    i = np.concatenate([faces[:, 0], faces[:, 1], faces[:, 2]])
-    j = np.concatenate([faces[:, 1], faces[:, 2], faces[:, 0]])
-    adj = coo_matrix((np.ones(len(i)), (i, j)), shape=(nv, nv)).tocsr()
-    adj = ((adj + adj.T) > 0).astype(np.float64)
-    rows, cols = adj.nonzero()
-    d = positions[rows] - positions[cols]
-    edge2 = np.bincount(rows, weights=np.einsum("ij,ij->i", d, d), minlength=nv)
-    area = np.maximum(edge2 / 4.0, 1e-30)          # regular grid: sum |e|^2 / 4 = h^2 = the vertex's area
-    degree = np.asarray(adj.sum(axis=1)).reshape(-1)
-    t = 0.5 * radius * radius
-    system = (diags(area + t * degree) - t * adj).tocsr()
-    precondition = diags(1.0 / (area + t * degree))
+    The cost is linear in the vertex count and independent of the mesh's resolution (a
+    mesh-Laplacian solve at a fixed world radius gets stiffer as the mesh gets finer).
+    """
+    from scipy import ndimage
+
+    cell = radius / 2.0
+    low = positions.min(axis=0) - 3 * radius
+    shape = tuple(int(np.ceil(x)) + 1 for x in (positions.max(axis=0) + 3 * radius - low) / cell)
+    g = (positions - low) / cell
+    base = np.floor(g).astype(np.int64)
+    frac = g - base
+    corners = []
+    for corner in range(8):
+        offset = np.array([(corner >> k) & 1 for k in range(3)])
+        w = np.prod(np.where(offset[None] == 1, frac, 1.0 - frac), axis=1)
+        index = np.ravel_multi_index(tuple((base + offset).T), shape)
+        corners.append((index, w))
+    size = int(np.prod(shape))
+
+    def blurred(column):
+        grid = np.zeros(size)
+        for index, w in corners:
+            grid += np.bincount(index, weights=w * column, minlength=size)
+        grid = ndimage.gaussian_filter(grid.reshape(shape), 2.0, mode="constant", truncate=3.0)
+        return ndimage.map_coordinates(grid, g.T, order=1, mode="nearest")
+
+    total = blurred(weights)
     out = np.empty_like(values)
     for k in range(values.shape[1]):
-        rhs = area * values[:, k]
-        x, _ = cg(system, rhs, x0=values[:, k].copy(), rtol=1e-6, maxiter=400, M=precondition)
-        out[:, k] = x
+        out[:, k] = blurred(weights * values[:, k]) / np.maximum(total, 1e-300)
     return out
 
 
+def _vertex_areas(positions, faces):
+    cross = np.cross(positions[faces[:, 1]] - positions[faces[:, 0]], positions[faces[:, 2]] - positions[faces[:, 0]])
+    area = np.sqrt(np.einsum("ij,ij->i", cross, cross)) / 6.0
+    out = np.zeros(len(positions))
+    for k in range(3):
+        out += np.bincount(faces[:, k], weights=area, minlength=len(positions))
+    return out
+
+
+def _frobenius(a, b):
+    """<a, b> of symmetric tensors stored as (xx, yy, zz, xy, yz, xz)."""
+    return (a[:, :3] * b[:, :3]).sum(1) + 2.0 * (a[:, 3:] * b[:, 3:]).sum(1)
+
+
+def _comb(flat_a, flat_guide, positions, weights, *, radius, iterations=COMB_ITERATIONS):
+    """Pick per vertex ``+A`` or ``-A`` (the two line fields of one cross of principal directions) so the
+    field is smooth: start from the guide, smooth, take the sign agreeing with the smoothed field, repeat.
+
+    Without this, the largest-curvature direction turns by 90 degrees wherever the two curvatures swap
+    order (the teapot's body, every bump of a blob): a seam line in the strokes.
+    """
+    current = flat_guide
+    sign = np.ones(len(flat_a))
+    for _ in range(int(iterations)):
+        smoothed = _smooth(current, positions, weights, radius=radius)
+        agree = _frobenius(flat_a, smoothed)
+        sign = np.where(agree < 0.0, -1.0, 1.0)
+        current = sign[:, None] * flat_a
+    return current
+
+
 def compute_direction_field(positions, faces, *, radius=SMOOTHING_RADIUS, fallback=FALLBACK):
-    """Unit tangent directions ``T`` (N, 3) per vertex of a mesh (the module's steps 1-5), not cached.
+    """Unit tangent directions ``T`` (N, 3) per vertex of a mesh (the module's steps 1-6), not cached.
 
     Parameters
     ----------
@@ -196,9 +248,12 @@ def compute_direction_field(positions, faces, *, radius=SMOOTHING_RADIUS, fallba
     A = curvature_tensors(wp, wf, wn)
     size = np.sqrt(np.einsum("ijk,ijk->i", A, A))
     scale = float(np.median(size)) if np.isfinite(size).all() and len(size) else 0.0
-    A = A + max(fallback * scale, 1e-12) * _default_tensor(wp, wn)
-    flat = A.reshape(-1, 9)[:, [0, 4, 8, 1, 5, 2]]  # xx yy zz xy yz xz
-    smooth = _smooth(flat, wp, wf, radius=radius)
+    guide = max(fallback * scale, 1e-12) * _default_tensor(wp, wn)
+    flat_a = A.reshape(-1, 9)[:, [0, 4, 8, 1, 5, 2]]  # xx yy zz xy yz xz
+    flat_g = guide.reshape(-1, 9)[:, [0, 4, 8, 1, 5, 2]]
+    area = _vertex_areas(wp, wf)
+    combed = _comb(flat_a, flat_g / fallback, wp, area, radius=COMB_RADIUS) + flat_g
+    smooth = _smooth(combed, wp, area, radius=radius)
     S = np.empty((len(wp), 3, 3))
     S[:, 0, 0], S[:, 1, 1], S[:, 2, 2] = smooth[:, 0], smooth[:, 1], smooth[:, 2]
     S[:, 0, 1] = S[:, 1, 0] = smooth[:, 3]
