@@ -79,7 +79,7 @@ def flat_tone_atlas(values, *, size=16):
 def scene(**changes):
     base = {"output.size": [48, 48], "output.samples": 0, "mesh.source": "sphere", "mesh.tessellation": 8,
             "camera.r": 3.0, "camera.theta": 1.3, "style.atlas_size": 32, "light.theta": 0.9, "light.phi": 0.8,
-            "style.shader": "basic"}
+            "style.shader": "basic", "style.mapping": "uv"}   # the hard cases are about the mesh's uv
     return parse_scene({}).replace(**{**base, **changes})
 
 
