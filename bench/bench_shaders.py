@@ -37,6 +37,11 @@ CONFIGS = [
     ("penink array outline hull (no creases)", "penink", {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
     ("gooch", "gooch", {}),
     ("penink array direction surface", "penink", {"highlights": False, "direction": "surface"}),
+    # issue 16: the atlas mapping (default: object space, one fetch) and the surface field
+    ("penink mapping uv (the old default; the box projection is uv too) highlights", "penink", {"mapping": "uv"}),
+    ("penink mapping uv", "penink", {"mapping": "uv", "highlights": False}),
+    ("penink mapping object + direction surface highlights", "penink", {"direction": "surface"}),
+    ("penink mapping uv + direction surface", "penink", {"mapping": "uv", "direction": "surface", "highlights": False}),
     ("penink array direction screen", "penink", {"highlights": False, "direction": "screen"}),
     ("penink array paper grain", "penink", {"highlights": False, "paper_texture": "grain"}),
     ("penink multi-atlas parts", "penink", {"highlights": False},
@@ -54,8 +59,12 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def time_frames(renderer, scenes: list, frames: int, warmup: int = 2) -> list:
-    """Median (draw ms, readback ms) per scene; rounds interleave the scenes so load drift hits all alike."""
+def time_frames(renderer, scenes: list, frames: int, warmup: int = 2, cpu: list | None = None) -> list:
+    """Median (draw ms, readback ms) per scene; rounds interleave the scenes so load drift hits all alike.
+
+    ``cpu``, when given, receives the median CPU time per draw (``time.process_time``: all of this
+    process's threads, llvmpipe's included), which other processes on a busy machine disturb less.
+    """
     ctx = renderer.ctx
     for scene in scenes:
         for _ in range(warmup):
@@ -63,16 +72,21 @@ def time_frames(renderer, scenes: list, frames: int, warmup: int = 2) -> list:
             ctx.finish()
     draw_ms = [[] for _ in scenes]
     read_ms = [[] for _ in scenes]
+    cpu_ms = [[] for _ in scenes]
     for _ in range(frames):
         for i, scene in enumerate(scenes):
+            c0 = time.process_time()
             t0 = time.perf_counter()
             fbo = renderer.draw(scene)
             ctx.finish()
             t1 = time.perf_counter()
+            cpu_ms[i].append((time.process_time() - c0) * 1e3)
             fbo.read(components=3, alignment=1)
             t2 = time.perf_counter()
             draw_ms[i].append((t1 - t0) * 1e3)
             read_ms[i].append((t2 - t1) * 1e3)
+    if cpu is not None:
+        cpu.extend(statistics.median(c) for c in cpu_ms)
     return [(statistics.median(d), statistics.median(r)) for d, r in zip(draw_ms, read_ms)]
 
 
@@ -103,13 +117,16 @@ def main(argv=None) -> int:
             data["style"].update(shader=shader, **extra)
             data.update(*more)
             scenes.append(parse_scene(data))
-        for (name, shader, *_), (draw, read) in zip(CONFIGS, time_frames(renderer, scenes, args.frames)):
+        cpu = []
+        timed = time_frames(renderer, scenes, args.frames, cpu=cpu)
+        for (name, shader, *_), (draw, read), cpu_ms in zip(CONFIGS, timed, cpu):
             rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
-                         "ms": round(draw, 2), "readback_ms": round(read, 2)})
+                         "ms": round(draw, 2), "readback_ms": round(read, 2), "cpu_ms": round(cpu_ms, 2)})
             print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)
     for row in rows:
-        phong = next(r["ms"] for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
-        row["vs_phong"] = round(row["ms"] / phong, 3)
+        phong = next(r for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
+        row["vs_phong"] = round(row["ms"] / phong["ms"], 3)
+        row["cpu_vs_phong"] = round(row["cpu_ms"] / phong["cpu_ms"], 3)
     renderer.release()
 
     date = dt.date.today().isoformat()
@@ -126,10 +143,12 @@ def main(argv=None) -> int:
     lines = [f"# Shader frame times, teapot {args.size}², {date}", "",
              f"- GL_RENDERER: `{gl_renderer}`", f"- CPU: {cpu}",
              f"- medians of {args.frames} frames after 2 warm-up frames, each bounded by ctx.finish(); "
-             "readback (glReadPixels RGB8) timed separately", "",
-             "| samples | config | ms/frame | readback ms | × phong (fragment) |", "|---|---|---|---|---|"]
-    lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} |"
-              for r in rows]
+             "readback (glReadPixels RGB8) timed separately; CPU ms = process CPU time of the draw "
+             "(all threads, llvmpipe's included: less disturbed by other processes on a busy machine)", "",
+             "| samples | config | ms/frame | readback ms | × phong (fragment) | CPU ms | CPU × phong |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} "
+              f"| {r['cpu_ms']:.2f} | {r['cpu_vs_phong']:.2f} |" for r in rows]
     atomic_write_bytes(out / f"shaders_{date}.md", ("\n".join(lines) + "\n").encode())
     for samples in args.samples:
         pen = next(r for r in rows if r["samples"] == samples and r["config"].startswith("penink array trilinear blend silhouettes"))
