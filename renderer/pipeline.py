@@ -133,13 +133,8 @@ class Renderer:
             finally:
                 self._atlas_override = None
         fragment = fragment or scene.style.shader
-        features = set(effects(scene))
-        values = {}
-        if fragment == "gbuffer":
-            features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
-        elif "MODE_ARRAY" in features:
-            tones = self._scene_textures(scene).atlas().tones
-            values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
+        features, values = gp.scene_program_features(
+            scene, fragment, tones=lambda: self._scene_textures(scene).atlas().tones)
         key = ("sources", fragment, frozenset(features), tuple(sorted(values.items())))
         cache = self.__dict__.setdefault("_sources_cache", {})
         if key not in cache:  # composing reads the shader files: once per feature set, not per frame

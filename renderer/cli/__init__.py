@@ -12,6 +12,7 @@ COMMANDS = {
     "tone-curve": ("renderer.cli.tone_curve", "tone_curve", "Measure rendered tone against lighting; exit 3 when not monotone."),
     "turntable": ("renderer.cli.turntable", "turntable", "Render a turntable animation (GIF/MP4) and its flicker."),
     "bench": ("renderer.cli.bench", "bench", "Benchmark rendering: accuracy versus time, Pareto table and plot."),
+    "shader": ("renderer.cli.shader", "shader", "Print the composed GLSL (vertex or fragment) of a scene's program."),
     "view": ("renderer.cli.view", "view", "Open the interactive viewer (seed's mouse and keys)."),
 }
 

@@ -5,13 +5,39 @@ import numpy as np
 
 from renderer.shaderlib import SHADER_FEATURES, compose
 
-__all__ = ["program_sources", "build_program", "mesh_buffers", "build_vao", "set_uniform"]
+__all__ = ["scene_program_features", "program_sources", "build_program", "mesh_buffers", "build_vao", "set_uniform"]
 
 STAGES = {
     "basic": "basic.frag", "toon": "toon.frag", "penink": "penink.frag",
     "wireframe": "wireframe.frag", "textured": "textured.frag", "gbuffer": "gbuffer.frag",
     "gooch": "gooch.frag", "flat": "flat.frag",
 }
+
+
+def scene_program_features(scene, fragment: str, *, tones) -> tuple:
+    """(features, valued defines) of the program that draws ``scene`` with the ``fragment`` stage.
+
+    ``tones`` is a callable giving the atlas's tone count; it is called only when the program
+    needs it (array mode), so a scene that samples no atlas generates none.
+
+    Examples
+    --------
+    >>> from renderer.scene import parse_scene
+    >>> features, values = scene_program_features(parse_scene({}), "penink", tones=lambda: 5)
+    >>> "MODE_ARRAY" in features, values
+    (True, {'TONE_COUNT': '5.0', 'TONE_LAYERS': '2.0'})
+    """
+    from renderer.gpu.textures import packed_layer_count
+    from renderer.scene_effects import effects
+
+    features = set(effects(scene))
+    values = {}
+    if fragment == "gbuffer":
+        features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
+    elif "MODE_ARRAY" in features:
+        count = tones()
+        values = {"TONE_COUNT": f"{float(count):.1f}", "TONE_LAYERS": f"{float(packed_layer_count(count)):.1f}"}
+    return features, values
 
 
 def program_sources(fragment: str, features, values: dict | None = None) -> tuple:
