@@ -13,6 +13,7 @@ COMMANDS = {
     "atlas": ("hatchgen.cli.atlas", "atlas", "Generate a tone atlas (crosshatch, stipple, bricks)."),
     "measure": ("hatchgen.cli.measure", "measure", "Measure an atlas's tones; exit 3 when not monotone."),
     "import": ("hatchgen.cli.import_", "import_", "Import a hand-drawn tone set as an atlas."),
+    "export": ("hatchgen.cli.export", "export", "Export an atlas for three.js or Blender, with a material that uses it."),
     "bench": ("hatchgen.cli.bench", "bench", "Benchmark atlas generation: accuracy versus time."),
 }
 

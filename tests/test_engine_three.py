@@ -1,0 +1,116 @@
+"""The three.js export, verified in three.js: headless Chromium (SwiftShader WebGL 2) loads the exported demo.
+
+One browser run captures every page this module checks (the machine is small): the lit sphere's tone
+curve against hatchrender's array mode for the same view, light and atlas; an orthographic quad that
+samples mip level k; MeshToonMaterial with the exported ramps; the teapot demo with highlights and
+silhouettes. Every page must load without a console error or warning.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.ndimage import binary_erosion
+
+import engine_harness as eh
+from hatchgen.export import export_files, write_export
+from hatchgen.mips import box_chain
+from hatchgen.presets import load_atlas
+from renderer import tonecurve as tc
+from renderer.compare import measure_tone, tone_scene
+
+SIZE = 256                      # sphere renders at 256²
+RED = "ff0000"                  # background: never a gray, so it masks the object exactly
+LOD_PAGES = [(1, 2), (2, 2), (3, 2), (2, 4)]   # (level k, tone t): tone 4 is in the second packed layer
+BANDS = (2, 3, 5)
+
+
+@pytest.fixture(scope="module")
+def pages(tmp_path_factory):
+    eh.require_browser()
+    out = tmp_path_factory.mktemp("three")
+    atlas = load_atlas("crosshatch", size=512)
+    write_export(out, export_files(atlas, engine="three", bands=BANDS), last="crosshatch.hatching.json")
+    eh.link_node_modules(out)
+    scene = tone_scene(overrides={"output.size": [SIZE, SIZE], "output.samples": 0})
+    view = eh.camera_query(scene, size=SIZE)
+    sphere = f"mesh=sphere&{view}&antialias=0&highlights=0&silhouettes=0&background={RED}"
+    queries = {
+        "hatching": sphere,
+        "lighting": sphere + "&material=lighting",
+        **{f"lod{k}_tone{t}": f"mesh=plane&size={SIZE}&antialias=0&lod={k}&tone={t}" for k, t in LOD_PAGES},
+        **{f"toon{n}": f"mesh=sphere&{view}&antialias=0&material=toon&bands={n}&background={RED}" for n in BANDS},
+        "teapot": f"size={SIZE}",
+    }
+    shots = os.environ.get("HATCHGEN_README_SHOTS") == "1"   # make readme-shots: the README's picture
+    if shots:
+        queries["readme"] = "size=512"
+    with eh.serve(out) as url:
+        results = eh.capture(url, list(queries.values()), out)
+    captured = dict(zip(queries, results))
+    if shots:
+        from renderer.cli.render import write_png
+
+        readme = captured.pop("readme")
+        assert readme["problems"] == [], readme["problems"]
+        write_png(Path(__file__).resolve().parents[1] / "assets" / "readme" / "engine_three.png", readme["image"])
+    return {"pages": captured, "atlas": atlas, "scene": scene}
+
+
+def test_every_page_loads_without_console_problems(pages):
+    for name, result in pages["pages"].items():
+        assert result["problems"] == [], f"{name}: {result['problems']}"
+        assert result["image"].shape == (SIZE, SIZE, 3), name
+    assert "SwiftShader" in pages["pages"]["teapot"]["renderer"]
+
+
+def _three_curve(pages, window):
+    hatching, lighting = pages["pages"]["hatching"]["image"], pages["pages"]["lighting"]["image"]
+    mask = ~np.all(lighting == (255, 0, 0), axis=-1)
+    assert mask.sum() > 0.4 * SIZE * SIZE
+    assert np.array_equal(mask, ~np.all(hatching == (255, 0, 0), axis=-1)), "the two renders cover different pixels"
+    return tc.tone_curve(lighting[..., 0] / 255.0, tc.brightness(hatching), mask, window=window)
+
+
+def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):
+    ours = measure_tone(renderer, pages["scene"], pages["atlas"], window="auto")
+    three = _three_curve(pages, ours["window"])
+    assert three["spearman"] >= 0.99 and three["reversal"] <= 0.03, (three["spearman"], three["reversal"])
+    both = [(a, b) for a, b in zip(three["curve"], ours["curve"]) if np.isfinite(a) and np.isfinite(b)]
+    assert len(both) >= 24, f"only {len(both)} lighting bins in common"
+    worst = max(abs(a - b) for a, b in both)
+    assert worst <= 0.05, f"three.js differs from hatchrender's array mode by {worst:.3f} in a lighting bin"
+    assert three["tonal_range"] > 0.5
+
+
+@pytest.mark.parametrize("level, tone", LOD_PAGES)
+def test_far_view_samples_hatchgens_own_level(pages, level, tone):
+    image = pages["pages"][f"lod{level}_tone{tone}"]["image"][::-1, :, 0].astype(np.float64)  # rows from v = 0
+    atlas = pages["atlas"]
+    side = atlas.size >> level
+    own = np.tile(atlas.levels[level][tone], (SIZE // side, SIZE // side)).astype(np.float64)
+    box = np.tile(box_chain(atlas.levels[0])[level][tone], (SIZE // side, SIZE // side)).astype(np.float64)
+    to_own = np.abs(image - own).mean() / 255.0
+    stroke_vs_box = np.abs(own - box).mean() / 255.0
+    to_box = np.abs(image - box).mean() / 255.0
+    assert stroke_vs_box > 0.02, "this level does not tell stroke mips from box mips"
+    assert to_own <= 0.1 * stroke_vs_box and to_own < 0.005, (to_own, stroke_vs_box)
+    assert to_box > 0.9 * stroke_vs_box
+
+
+@pytest.mark.parametrize("bands", BANDS)
+def test_toon_ramp_gives_exactly_n_shades_in_the_right_places(pages, bands):
+    image = pages["pages"][f"toon{bands}"]["image"]
+    lighting = pages["pages"]["lighting"]["image"][..., 0] / 255.0
+    mask = ~np.all(image == (255, 0, 0), axis=-1)
+    shades, index = np.unique(image[mask].astype(np.int64) @ [65536, 256, 1], return_inverse=True)
+    assert len(shades) == bands, f"{len(shades)} shades for a ramp of {bands} bands"
+    band = np.minimum((lighting[mask] * bands).astype(int), bands - 1)   # hatchgen: band k of max(N.L, 0)
+    # away from band edges, and off the rim (where the interpolated normal faces away from the camera, the
+    # hatching material lights the flipped normal, as hatchrender does; MeshToonMaterial does not)
+    inside = np.abs(lighting[mask] * bands - np.rint(lighting[mask] * bands)) > 0.05
+    inside &= binary_erosion(mask, iterations=3)[mask]
+    assert inside.sum() > 1000
+    assert np.array_equal(index[inside], band[inside])
