@@ -4,7 +4,8 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 OUT    ?= out
 
-.PHONY: demo test sysdeps install install-test view bench goldens clean
+.PHONY: demo test sysdeps engines install install-test view bench goldens readme-shots clean
+NPM_DIR := tests/engines
 
 sysdeps:
 	@sh .ci/sysdeps.sh
@@ -25,9 +26,18 @@ install-test: $(VENV)/.installed-test
 demo: sysdeps install
 	$(BIN)/python -m renderer.demo --out $(OUT)
 
-test: install-test
-	@OPTIONAL_DEBS="xvfb xdotool" sh .ci/sysdeps.sh
+# chromium + blender (apt-get as root) and the engine tests' npm packages from the committed lock file
+engines:
+	@OPTIONAL_DEBS="xvfb xdotool" ENGINE_DEBS="chromium blender" sh .ci/sysdeps.sh
+	@[ -f $(NPM_DIR)/node_modules/.package-lock.json ] && cmp -s $(NPM_DIR)/package-lock.json $(NPM_DIR)/.installed-lock \
+	  || (cd $(NPM_DIR) && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json .installed-lock)
+
+test: install-test engines
 	$(BIN)/python -m pytest -q
+
+# the README's engine screenshots, taken by the engine tests
+readme-shots: install-test engines
+	HATCHGEN_README_SHOTS=1 $(BIN)/python -m pytest -q tests/test_engine_three.py tests/test_engine_blender.py
 
 view: install
 	$(BIN)/hatchrender view

@@ -10,6 +10,13 @@ have_lib libEGL_mesa.so.0   || missing="$missing libegl-mesa0"
 have_file /usr/lib/*/dri/swrast_dri.so /usr/lib/dri/swrast_dri.so || missing="$missing libgl1-mesa-dri"
 have_lib libGL.so.1         || missing="$missing libgl1"
 python3 -c "import venv, ensurepip" >/dev/null 2>&1 || missing="$missing python3-venv"
+# Engines the export tests run (make test: ENGINE_DEBS="chromium blender"); required, not optional:
+# the engine tests fail (never skip) on CI when these are missing. node/npm install the test's npm packages.
+for p in ${ENGINE_DEBS:-}; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+if [ -n "${ENGINE_DEBS:-}" ]; then
+  command -v node >/dev/null 2>&1 || missing="$missing nodejs"
+  command -v npm >/dev/null 2>&1 || missing="$missing npm"
+fi
 # Optional packages (Xvfb + xdotool for the window tests): installed when root, else a hint; never fatal.
 optional=""
 for p in ${OPTIONAL_DEBS:-}; do dpkg -s "$p" >/dev/null 2>&1 || optional="$optional $p"; done
