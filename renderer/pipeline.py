@@ -118,11 +118,30 @@ class Renderer:
         """The scene's :class:`renderer.meshes.Mesh` (cached by source and tessellation)."""
         from renderer.meshes import load_mesh
 
-        key = (scene.mesh.source, scene.mesh.tessellation)
+        key = (scene.mesh.source, scene.mesh.tessellation, scene.mesh.crease_angle)
         if key not in self._meshes:
             self._meshes[key] = load_mesh(scene.mesh.source, base_dir=scene.base_dir,
-                                          tessellation=scene.mesh.tessellation)
+                                          tessellation=scene.mesh.tessellation, crease_angle=scene.mesh.crease_angle)
         return self._meshes[key]
+
+    def framed(self, scene: Scene, mesh) -> tuple:
+        """``(scene, notes)``: with ``[camera].auto``, the camera turned toward a model it would see edge-on
+        (:func:`renderer.meshes.framing.default_view`, cached per mesh and view); else ``scene`` as it is."""
+        if not scene.camera.auto:
+            return scene, []
+        import dataclasses
+
+        from renderer.meshes.framing import default_view
+
+        key = (id(mesh), scene.camera.theta, scene.camera.phi)
+        views = self.__dict__.setdefault("_views", {})
+        if key not in views:
+            views[key] = (mesh, default_view(mesh.positions, mesh.faces, theta=scene.camera.theta, phi=scene.camera.phi))
+        view = views[key][1]
+        if view is None:
+            return scene, []
+        camera = dataclasses.replace(scene.camera, theta=view["theta"], phi=view["phi"], auto=False)
+        return dataclasses.replace(scene, camera=camera), [view["note"]]
 
     def sources(self, scene: Scene, *, fragment: str | None = None, atlas=None) -> tuple:
         """(vertex, fragment) GLSL the scene's program is built from (composed, not compiled)."""
@@ -190,8 +209,9 @@ class Renderer:
 
         ctx = self.ctx
         mesh = mesh if mesh is not None else self.mesh(scene)
+        scene, view_notes = self.framed(scene, mesh)
         setup = camera_setup(scene)
-        self.notes = list(getattr(mesh, "notes", [])) + setup["notes"]
+        self.notes = list(getattr(mesh, "notes", [])) + view_notes + setup["notes"]
         order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
         draw, resolve = frame.color_targets(ctx, self._framebuffers, size,
@@ -262,6 +282,7 @@ class Renderer:
 
         ctx = self.ctx
         mesh = mesh if mesh is not None else self.mesh(scene)
+        scene = self.framed(scene, mesh)[0]
         setup = camera_setup(scene)
         program = self._program(scene, "gbuffer")
         bind_scene(program, scene, "gbuffer", setup, self._scene_textures(scene))
@@ -301,6 +322,7 @@ class Renderer:
         frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
         self._textures, self._framebuffers = {}, {}
+        self.__dict__.pop("_views", None)
 
 
 def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:

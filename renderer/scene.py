@@ -110,6 +110,8 @@ class Scene:
                 data[section].pop(key, None)
             else:
                 data[section][key] = value
+            if section == "camera" and key != "auto" and "camera.auto" not in changes:
+                data["camera"]["auto"] = False     # a camera that is set is obeyed
         return parse_scene(data, base_dir=self.base_dir, resolved=True)
 
 
@@ -166,7 +168,8 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         source = source if resolved else _resolve(source, base)
         if not Path(source).is_file():
             _fail("[mesh].source", source, "does not exist", "an existing mesh file, relative to the scene file")
-    mesh = MeshSection(source=source, tessellation=_integer("[mesh].tessellation", m.get("tessellation", d["mesh"].tessellation), 1, 64))
+    mesh = MeshSection(source=source, tessellation=_integer("[mesh].tessellation", m.get("tessellation", d["mesh"].tessellation), 1, 64),
+                       crease_angle=_number("[mesh].crease_angle", m.get("crease_angle", d["mesh"].crease_angle), 0.0, 180.0))
 
     material = MaterialSection(
         **{k: _vector(f"[material].{k}", mat.get(k, getattr(d["material"], k)), 0.0, 16.0)
@@ -196,6 +199,7 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         phi=_number("[camera].phi", cam.get("phi", d["camera"].phi), -1e3, 1e3),
         r=_number("[camera].r", cam.get("r", d["camera"].r), -1e6, 1e6),
         fov=_number("[camera].fov", cam.get("fov", d["camera"].fov), 1.0, 170.0),
+        auto=_boolean("[camera].auto", cam.get("auto", not any(k in cam for k in ("theta", "phi", "r", "fov")))),
     )
 
     sd = d["style"]

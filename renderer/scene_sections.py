@@ -41,6 +41,7 @@ SAMPLES = (0, 1, 2, 4, 8, 16)
 class MeshSection:
     source: str = "teapot"          # built-in name or a mesh file path (absolute after loading)
     tessellation: int = 12          # teapot / primitive subdivision
+    crease_angle: float = 60.0      # degrees [0, 180]: files without normals split vertex normals at sharper edges
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,8 @@ class CameraSection:
     phi: float = 0.0
     r: float = 3.5                      # the mesh is scaled to a unit bounding sphere
     fov: float = 40.0
+    auto: bool = True                   # turn the default view toward a model seen edge-on; false once any other
+                                        # [camera] key (or --theta/--phi/--r) is given, unless auto = true is given
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ MAX_FILE_BYTES = 512 * 2**20
 MAX_FACES = 20_000_000
 
 
-def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source"):
+def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source", crease_angle=None):
     """Return the mesh ``source``: "teapot", "sphere", "torus" or a file path.
 
     Parameters
@@ -38,6 +38,9 @@ def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source"):
         Quads per patch side for the teapot; segments for sphere and torus are ``4 * tessellation``.
     label : str
         How the input is named in error messages.
+    crease_angle : float, optional
+        Degrees: where a file brings no normals, faces meeting at more than this keep their own normals
+        (default :data:`renderer.meshes.normals.CREASE_ANGLE`); normals a file brings are used as they are.
 
     Examples
     --------
@@ -78,7 +81,7 @@ def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source"):
         raise InputError(f"{label}: {str(path)!r} is empty (allowed: a mesh file with faces)")
     if size > MAX_FILE_BYTES:
         raise InputError(f"{label}: {str(path)!r} is {size / 2**20:.0f} MiB (allowed: up to {MAX_FILE_BYTES // 2**20} MiB)")
-    return _load_file(path, label)
+    return _load_file(path, label, crease_angle)
 
 
 def _check_obj_texcoords(path: Path, where: str) -> None:
@@ -99,7 +102,7 @@ def _check_obj_texcoords(path: Path, where: str) -> None:
         raise InputError(f"{where}: a face references texture coordinate {int(bad[0])} of {count} (allowed: {allowed})")
 
 
-def _load_file(path, label):
+def _load_file(path, label, crease_angle=None):
     import trimesh
 
     where = f"{label}: {str(path)!r}"
@@ -149,7 +152,8 @@ def _load_file(path, label):
     elif any(u is not None for u in uvs):
         uv_data = None  # mixed: box-project everything so the density is uniform
     mesh = build_mesh(
-        np.concatenate(positions), np.concatenate(faces), normals=normal_data, uv=uv_data, groups=groups, name=path.name
+        np.concatenate(positions), np.concatenate(faces), normals=normal_data, uv=uv_data, groups=groups, name=path.name,
+        crease_angle=crease_angle,
     )
     if len(parts) > 1:
         mesh.notes.insert(0, f"{path.name}: concatenated {len(parts)} geometries as groups {', '.join(groups)}")

@@ -228,15 +228,18 @@ class Mesh:
         return np.ascontiguousarray(self.faces.reshape(-1), dtype=np.uint32)
 
 
-def build_mesh(positions, faces, *, normals=None, uv=None, groups=None, name="mesh", uv_fallback=True):
+def build_mesh(positions, faces, *, normals=None, uv=None, groups=None, name="mesh", uv_fallback=True,
+               crease_angle=None):
     """Validate raw arrays and return a clean, unit-sphere-normalized :class:`Mesh`.
 
     Steps (each one that changes something adds a note): reject non-finite
     coordinates and bad indices; drop degenerate faces and unreferenced
     vertices; centre and scale to a unit bounding sphere (float64); keep the
     given normals where finite and nonzero (renormalized), else compute
-    area-weighted ones; without uv, use the box projection of
-    :func:`renderer.meshes.uv.box_uv`.
+    crease-aware ones (:func:`renderer.meshes.normals.crease_normals`: smooth
+    groups split where faces meet at more than ``crease_angle`` degrees,
+    default :data:`renderer.meshes.normals.CREASE_ANGLE`); without uv, use the
+    box projection of :func:`renderer.meshes.uv.box_uv`.
 
     Examples
     --------
@@ -297,19 +300,20 @@ def build_mesh(positions, faces, *, normals=None, uv=None, groups=None, name="me
         f"{name}: centred (bounding-box centre {_fmt(centre)}) and scaled by {scale:.6g} to a unit bounding sphere"
     )
 
-    computed = vertex_normals(positions, faces)
     if normals is None:
-        normals = computed
-        notes.append(f"{name}: no normals in the input, computed area-weighted vertex normals")
+        normals, valid = np.zeros_like(positions), np.zeros(len(positions), dtype=bool)
     else:
         normals = np.asarray(normals, dtype=np.float64)
         length2 = np.einsum("ij,ij->i", normals, normals)
         valid = np.isfinite(length2) & (length2 > ZERO_LENGTH2)
-        if not valid.all():
+        if valid.any() and not valid.all():
             notes.append(f"{name}: replaced {int((~valid).sum())} zero-length or NaN normals by computed ones")
         if (np.abs(length2[valid] - 1.0) > 1e-6).any():
             notes.append(f"{name}: renormalized {int((np.abs(length2[valid] - 1.0) > 1e-6).sum())} non-unit normals")
-        normals = safe_normalize(np.where(valid[:, None], normals, 0.0), computed)
+        normals = safe_normalize(np.where(valid[:, None], normals, 0.0), np.zeros(3))
+    if not valid.all():  # the file's normals are used as they are; the others are computed, split at creases
+        positions, normals, uv, faces, note = _crease_split(positions, normals, valid, uv, faces, crease_angle, name)
+        notes.append(note)
 
     if uv is None or not np.isfinite(np.asarray(uv, dtype=np.float64)).all():
         if uv is not None:
@@ -321,6 +325,23 @@ def build_mesh(positions, faces, *, normals=None, uv=None, groups=None, name="me
         positions, normals, uv, faces = box_uv(positions, normals, faces)
         notes.append(f"{name}: no uv in the input, used the box projection by dominant normal axis (uv.box_uv)")
     return Mesh(positions, normals, np.asarray(uv, dtype=np.float64), faces, groups, notes)
+
+
+def _crease_split(positions, normals, valid, uv, faces, crease_angle, name):
+    """Computed normals for the vertices without valid ones, split at creases; ``(..., note)``."""
+    from renderer.meshes.normals import CREASE_ANGLE, crease_normals
+
+    angle = CREASE_ANGLE if crease_angle is None else float(crease_angle)
+    source, computed, faces, creases = crease_normals(positions, faces, crease_angle=angle,
+                                                      keep=valid if valid.any() else None)
+    normals = np.where(valid[source][:, None], normals[source], computed)
+    uv = None if uv is None else np.asarray(uv)[source]
+    added = len(source) - len(valid)
+    what = "no normals in the input" if not valid.any() else f"{int((~valid).sum())} vertices without normals"
+    split = (f"split {added} vertices along {creases} crease edges" if added else "smooth (no vertex split)")
+    return positions[source], normals, uv, faces, (
+        f"{name}: {what}, computed vertex normals with creases above {angle:g} degrees "
+        f"([mesh].crease_angle): {split}")
 
 
 def _degenerate(positions, faces):

@@ -1,0 +1,183 @@
+"""Crease-aware vertex normals for meshes whose file brings none (the auto-smooth of Blender and trimesh).
+
+A vertex normal is the corner-angle-weighted mean of the face normals of one
+*smooth group* of the vertex's fan: two faces sharing an edge are in the same
+group when the angle between their normals is at most ``crease_angle``.
+A vertex is split only where sharp edges actually cut its fan into several
+groups, so an isolated sharp edge (noise on a scan: its end vertices' fans
+stay connected around the other side) changes nothing, while every vertex on
+a crease path (a cube edge, the rim of a cylinder cap) gets one normal per side.
+
+Topology is read on positions welded within ``WELD`` (the mesh fits the unit
+sphere), so triangle soup (STL) and vertices duplicated at uv seams or part
+boundaries are smoothed across when the surface is smooth there; the output
+never merges two input vertices (uv seams and parts stay as they are), it only
+splits. Faces wound against their neighbours are compared with the neighbour
+flipped, and each output normal is given in its own face's winding. Edges with
+more than two faces (non-manifold) join the faces whose normals agree.
+
+Everything is vectorized (sorts, bincounts and one or two sparse connected
+component labellings); no Python loop over faces or vertices.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["CREASE_ANGLE", "WELD", "crease_normals", "weld_ids", "corner_angles"]
+
+#: default [mesh].crease_angle in degrees: edges whose faces' normals differ by more are creases.
+#: Chosen by measurement (README "Normals"): at 60 degrees the noisy displaced blob of the tests has as
+#: many strong-edge pixels as with smooth normals while 90-degree CAD creases split.
+CREASE_ANGLE = 60.0
+#: vertices closer than this (the mesh fits the unit sphere) are one vertex for the topology;
+#: the same tolerance as the crease lines of :func:`renderer.gpu.edges.crease_edges`
+WELD = 1e-5
+
+
+def weld_ids(positions, *, weld=WELD):
+    """One id per position cell of size ``weld``: vertices that round to the same cell share an id.
+
+    Examples
+    --------
+    >>> weld_ids(np.array([[0.0, 0, 0], [1, 0, 0], [0, 0, 1e-7]])).tolist()
+    [0, 1, 0]
+    """
+    key = np.round(np.asarray(positions, np.float64) / weld).astype(np.int64)
+    _, ids = np.unique(key, axis=0, return_inverse=True)
+    return ids.reshape(-1).astype(np.int64)
+
+
+def corner_angles(positions, faces):
+    """Interior angle (radians) at each corner, ``(M, 3)``.
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> (corner_angles(p, np.array([[0, 1, 2]])) * 4 / np.pi).round(6).tolist()
+    [[2.0, 1.0, 1.0]]
+    """
+    p = np.asarray(positions, np.float64)[faces]                   # (M, 3 corners, 3)
+    to_next = np.roll(p, -1, axis=1) - p
+    to_prev = np.roll(p, 1, axis=1) - p
+    cross = np.linalg.norm(np.cross(to_next, to_prev), axis=2)
+    return np.arctan2(cross, np.einsum("mki,mki->mk", to_next, to_prev))
+
+
+def _edge_incidences(welded):
+    """Directed face edges sorted by undirected key: ``(key, face, forward, corner_lo, corner_hi)``."""
+    n_faces = len(welded)
+    start = welded.reshape(-1)
+    end = np.roll(welded, -1, axis=1).reshape(-1)
+    corner = np.arange(3 * n_faces)
+    corner_next = (corner // 3) * 3 + (corner + 1) % 3
+    ok = start != end
+    start, end, corner, corner_next = start[ok], end[ok], corner[ok], corner_next[ok]
+    forward = start < end
+    lo, hi = np.minimum(start, end), np.maximum(start, end)
+    key = lo * (int(welded.max()) + 1) + hi
+    order = np.argsort(key, kind="stable")
+    return (key[order], corner[order] // 3, forward[order],
+            np.where(forward, corner, corner_next)[order], np.where(forward, corner_next, corner)[order])
+
+
+def _face_pairs(key):
+    """Index pairs ``(a, b)`` into the sorted incidences to compare: each with the first and the previous
+    incidence of its edge (two faces: the one pair; more: a star plus a chain)."""
+    index = np.arange(len(key))
+    new_edge = np.r_[True, key[1:] != key[:-1]]
+    first = np.maximum.accumulate(np.where(new_edge, index, 0))
+    later = index[~new_edge]
+    previous = later - 1
+    star = first[later]
+    chain = previous != star
+    return np.r_[star, previous[chain]], np.r_[later, later[chain]]
+
+
+def _components(n, a, b):
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    graph = coo_matrix((np.ones(len(a), np.int8), (a, b)), shape=(n, n))
+    return connected_components(graph, directed=False)[1].astype(np.int64)
+
+
+def _orientation(n_faces, face_a, face_b, consistent):
+    """+1/-1 per face so that faces joined across an edge agree in winding (orientable parts)."""
+    if consistent.all():
+        return np.ones(n_faces)
+    a = np.r_[face_a, face_a + n_faces]
+    b = np.r_[np.where(consistent, face_b, face_b + n_faces), np.where(consistent, face_b + n_faces, face_b)]
+    labels = _components(2 * n_faces, a, b)
+    return np.where(labels[:n_faces] <= labels[n_faces:], 1.0, -1.0)
+
+
+def crease_normals(positions, faces, *, crease_angle=CREASE_ANGLE, keep=None, weld=WELD):
+    """Split vertices along creases; return ``(source, normals, faces, n_crease_edges)``.
+
+    Parameters
+    ----------
+    positions : ndarray (N, 3) float64
+    faces : ndarray (M, 3) int, no degenerate faces (see :func:`renderer.meshes.mesh.build_mesh`)
+    crease_angle : float
+        Degrees in [0, 180]: faces whose normals differ by more are not smoothed together
+        (0: flat shading, 180: smooth everywhere).
+    keep : ndarray (N,) bool, optional
+        Vertices that already have a normal: never split (their normal is the caller's).
+    weld : float
+        Position tolerance of the topology.
+
+    Returns
+    -------
+    source : ndarray (K,) int64, the input vertex of each output vertex (K >= N, in input order)
+    normals : ndarray (K, 3) float64, unit (rows of ``keep`` vertices are zero: fill them)
+    faces : ndarray (M, 3) int64, same face order
+    n_crease_edges : int, edges (between two faces) sharper than ``crease_angle``
+
+    Examples
+    --------
+    Two squares folded by 90 degrees along a shared edge: the two vertices on the fold split.
+
+    >>> p = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [1, 0, -1], [1, 1, -1]])
+    >>> f = np.array([[0, 1, 2], [0, 2, 3], [1, 4, 5], [1, 5, 2]])
+    >>> source, n, f2, creases = crease_normals(p, f)
+    >>> source.tolist(), creases
+    ([0, 1, 1, 2, 2, 3, 4, 5], 1)
+    >>> n.round(6).tolist()[:3]
+    [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
+    >>> len(crease_normals(p, f, crease_angle=120.0)[0])
+    6
+    """
+    from renderer.meshes.mesh import face_normals, safe_normalize
+
+    positions = np.asarray(positions, np.float64)
+    faces = np.asarray(faces, np.int64)
+    n_faces = len(faces)
+    unit = safe_normalize(face_normals(positions, faces), np.zeros(3))
+    key, face, forward, corner_lo, corner_hi = _edge_incidences(weld_ids(positions, weld=weld)[faces])
+    a, b = _face_pairs(key)
+    consistent = forward[a] != forward[b]
+    cos = np.einsum("ij,ij->i", unit[face[a]], unit[face[b]]) * np.where(consistent, 1.0, -1.0)
+    smooth = cos >= math.cos(math.radians(crease_angle)) - 1e-12 * (crease_angle >= 180.0)
+    n_crease_edges = len(np.unique(key[b[~smooth]]))
+    a, b, consistent = a[smooth], b[smooth], consistent[smooth]
+    labels = _components(3 * n_faces, np.r_[corner_lo[a], corner_hi[a]], np.r_[corner_lo[b], corner_hi[b]])
+    sign = _orientation(n_faces, face[a], face[b], consistent)
+    corner_sign = np.repeat(sign, 3)
+    weights = corner_angles(positions, faces).reshape(-1) * corner_sign
+    corner_unit = np.repeat(unit, 3, axis=0)
+    group_sum = np.stack([np.bincount(labels, weights=weights * corner_unit[:, k], minlength=labels.max() + 1)
+                          for k in range(3)], axis=1)
+    corner_normal = corner_sign[:, None] * safe_normalize(group_sum[labels], corner_sign[:, None] * corner_unit)
+    corner_normal = safe_normalize(corner_normal, np.array([0.0, 1.0, 0.0]))
+    vertex = faces.reshape(-1)
+    group = labels * 2 + (corner_sign < 0)
+    if keep is not None:
+        group = np.where(np.asarray(keep, bool)[vertex], -1, group)
+    out_key = vertex * (2 * int(labels.max()) + 3) + group + 1
+    unique_key, first, inverse = np.unique(out_key, return_index=True, return_inverse=True)
+    normals = corner_normal[first]
+    if keep is not None:
+        normals[np.asarray(keep, bool)[vertex[first]]] = 0.0
+    return vertex[first], normals, inverse.reshape(-1, 3).astype(np.int64), n_crease_edges
