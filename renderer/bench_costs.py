@@ -10,7 +10,8 @@ import numpy as np
 
 from renderer.bench import base_scene, config_name, flat_draw, gl_frame, time_frames
 
-__all__ = ["triangle_scaling", "pixel_scaling", "effect_scenes", "effect_cost", "headline", "peer_frame", "peer_ms"]
+__all__ = ["triangle_scaling", "pixel_scaling", "normal_split_scaling", "effect_scenes", "effect_cost", "headline",
+           "peer_frame", "peer_ms"]
 
 
 def _sphere(segments):
@@ -33,6 +34,45 @@ def triangle_scaling(renderer, scene, *, segments=(32, 56, 100, 178, 316, 562, 1
                 renderer._vaos.pop(vk).release()
             vbo.release()
             ibo.release()
+    return rows
+
+
+def normal_split_scaling(*, segments=(32, 100, 316, 1000), repeats=3) -> list:
+    """One-off CPU cost of the crease-aware normals against triangle count (UV spheres of ``segments``).
+
+    Per size, medians of ``repeats`` runs, in ms: ``ms`` = :func:`renderer.meshes.normals.crease_normals` alone;
+    ``build_ms`` = :func:`renderer.meshes.build_mesh` without normals (cleanup + split + box uv), against
+    ``with_normals_ms`` = the same with the normals given (what a file with normals costs); ``view_ms`` =
+    :func:`renderer.meshes.framing.default_view`. Config ``shared`` = indexed vertices, ``soup`` = every
+    triangle on its own vertices (STL).
+    """
+    import statistics
+
+    from renderer.meshes import build_mesh
+    from renderer.meshes.framing import default_view
+    from renderer.meshes.normals import crease_normals
+
+    def median_ms(fn):
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            fn()
+            times.append((time.perf_counter() - t0) * 1e3)
+        return statistics.median(times)
+
+    rows = []
+    for s in segments:
+        sphere = _sphere(s)
+        for config in ("shared", "soup"):
+            p, f = sphere.positions, sphere.faces
+            n = sphere.normals
+            if config == "soup":
+                p, n, f = p[f].reshape(-1, 3), n[f].reshape(-1, 3), np.arange(3 * len(f)).reshape(-1, 3)
+            rows.append({"section": "normal split", "x": int(len(f)), "config": config,
+                         "ms": median_ms(lambda: crease_normals(p, f)),
+                         "build_ms": median_ms(lambda: build_mesh(p, f)),
+                         "with_normals_ms": median_ms(lambda: build_mesh(p, f, normals=n)),
+                         "view_ms": median_ms(lambda: default_view(p, f, theta=1.2, phi=0.0))})
     return rows
 
 

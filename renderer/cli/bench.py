@@ -10,6 +10,7 @@ __all__ = ["bench", "run_bench", "write_results"]
 
 SWEEP_COLUMNS = ["config", "error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
 TIME_COLUMNS = ["config", "ms", "readback_ms", "total_ms", "fps", "gpu_ms"]
+NORMAL_COLUMNS = ["x", "config", "ms", "build_ms", "with_normals_ms", "view_ms"]
 
 
 def _table(rows, columns) -> str:
@@ -52,6 +53,8 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
                     "pixels (all)": growth_exponent([r["x"] for r in pix], [r["ms"] for r in pix]),
                     "pixels (>= 1024²)": growth_exponent([r["x"] for r in pix if r["x"] >= 2**20],
                                                          [r["ms"] for r in pix if r["x"] >= 2**20])}
+            log("scaling: normal split")
+            out["normals"] = rc.normal_split_scaling()
             log("effect cost")
             out.update(scaling=tri + pix, exponents=exps,
                        effects=rc.effect_cost(renderer, rb.base_scene(size=1024, samples=4), frames=frames))
@@ -97,6 +100,11 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
                _table(result["scaling"], ["section", "x", "ms", "readback_ms", "gpu_ms"]), "",
                "Measured growth exponents (least-squares slope of log ms against log x):", ""]
         md += [f"- {k}: {v:.2f}" for k, v in result["exponents"].items()]
+        if "normals" in result:
+            nr = [{**r, **machine} for r in result["normals"]]
+            paths.append(write_csv(out_dir / f"{name}_normals.csv", nr, columns=["section", *NORMAL_COLUMNS, *machine]))
+            md += ["", "## One-off cost of the crease-aware normals (CPU, UV spheres; renderer.bench_costs)", "",
+                   _table(result["normals"], NORMAL_COLUMNS)]
         md += ["", "## Effect cost (teapot penink 1024², msaa4; one effect off at a time)", "",
                _table(result["effects"], ["config", "effects", "ms", "vs_all_on", "readback_ms", "gpu_ms"])]
     paths.append(write_text(out_dir / f"{name}.md", "\n".join(md) + "\n"))

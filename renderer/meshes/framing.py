@@ -26,6 +26,8 @@ import numpy as np
 __all__ = ["VISIBLE_FRACTION", "projected_fraction", "most_visible_direction", "default_view"]
 
 VISIBLE_FRACTION = 0.25
+#: a world axis is preferred to a principal axis that shows at most this much more (1 %: within 8 degrees)
+WORLD_AXIS_SLACK = 0.01
 _AXIS_NAMES = ("x", "y", "z")
 
 
@@ -53,7 +55,7 @@ def projected_fraction(positions, faces, directions):
 def most_visible_direction(positions, faces, *, toward=(1.0, 0.0, 0.0)):
     """``(unit direction to look from, name)``: the world or principal axis of largest projected area.
 
-    World axes win ties (within 1e-9). The sign puts the eye on the side the faces face (their summed
+    World axes win within ``WORLD_AXIS_SLACK``. The sign puts the eye on the side the faces face (their summed
     area vector), or, for a closed model, on the side of ``toward``.
 
     Examples
@@ -71,7 +73,7 @@ def most_visible_direction(positions, faces, *, toward=(1.0, 0.0, 0.0)):
     _, principal = np.linalg.eigh((weight[:, None] * spread).T @ spread)
     candidates = np.vstack([np.eye(3), principal[:, ::-1].T])   # x, y, z, then principal axes (largest first)
     score = np.abs(areas @ candidates.T).sum(axis=0)
-    best = int(np.flatnonzero(score >= score.max() * (1.0 - 1e-9))[0])
+    best = int(np.flatnonzero(score >= score.max() * (1.0 - WORLD_AXIS_SLACK))[0])
     direction = candidates[best]
     net = float(areas.sum(axis=0) @ direction)
     if abs(net) <= 1e-9 * score[best]:

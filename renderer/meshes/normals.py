@@ -44,8 +44,14 @@ def weld_ids(positions, *, weld=WELD):
     >>> weld_ids(np.array([[0.0, 0, 0], [1, 0, 0], [0, 0, 1e-7]])).tolist()
     [0, 1, 0]
     """
-    key = np.round(np.asarray(positions, np.float64) / weld).astype(np.int64)
-    _, ids = np.unique(key, axis=0, return_inverse=True)
+    cell = np.round(np.asarray(positions, np.float64) / weld)
+    low = cell.min(axis=0)
+    span = cell.max(axis=0) - low
+    if (span < 2**20).all():       # three 21-bit cell indices packed into one int64: a 1-D unique (fast)
+        packed = (cell - low).astype(np.int64)
+        _, ids = np.unique((packed[:, 0] << 42) | (packed[:, 1] << 21) | packed[:, 2], return_inverse=True)
+    else:
+        _, ids = np.unique(cell.astype(np.int64), axis=0, return_inverse=True)
     return ids.reshape(-1).astype(np.int64)
 
 
@@ -58,11 +64,12 @@ def corner_angles(positions, faces):
     >>> (corner_angles(p, np.array([[0, 1, 2]])) * 4 / np.pi).round(6).tolist()
     [[2.0, 1.0, 1.0]]
     """
-    p = np.asarray(positions, np.float64)[faces]                   # (M, 3 corners, 3)
-    to_next = np.roll(p, -1, axis=1) - p
-    to_prev = np.roll(p, 1, axis=1) - p
-    cross = np.linalg.norm(np.cross(to_next, to_prev), axis=2)
-    return np.arctan2(cross, np.einsum("mki,mki->mk", to_next, to_prev))
+    p = np.asarray(positions, np.float64)
+    a, b, c = (p[faces[:, k]] for k in range(3))
+    ab, bc, ca = b - a, c - b, a - c
+    twice_area = np.linalg.norm(np.cross(ab, -ca), axis=1)        # |sin| x |e1| |e2|, the same at every corner
+    dots = -np.stack([np.einsum("ij,ij->i", ab, ca), np.einsum("ij,ij->i", bc, ab), np.einsum("ij,ij->i", ca, bc)], 1)
+    return np.arctan2(twice_area[:, None], dots)
 
 
 def _edge_incidences(welded):
@@ -166,18 +173,20 @@ def crease_normals(positions, faces, *, crease_angle=CREASE_ANGLE, keep=None, we
     sign = _orientation(n_faces, face[a], face[b], consistent)
     corner_sign = np.repeat(sign, 3)
     weights = corner_angles(positions, faces).reshape(-1) * corner_sign
-    corner_unit = np.repeat(unit, 3, axis=0)
-    group_sum = np.stack([np.bincount(labels, weights=weights * corner_unit[:, k], minlength=labels.max() + 1)
+    corner_face = np.repeat(np.arange(n_faces), 3)
+    n_groups = int(labels.max()) + 1
+    group_sum = np.stack([np.bincount(labels, weights=weights * unit[corner_face, k], minlength=n_groups)
                           for k in range(3)], axis=1)
-    corner_normal = corner_sign[:, None] * safe_normalize(group_sum[labels], corner_sign[:, None] * corner_unit)
-    corner_normal = safe_normalize(corner_normal, np.array([0.0, 1.0, 0.0]))
+    fallback = np.zeros((n_groups, 3))
+    fallback[labels] = corner_sign[:, None] * unit[corner_face]   # a group whose sum cancels: one of its faces
+    group_unit = safe_normalize(group_sum, safe_normalize(fallback, np.array([0.0, 1.0, 0.0])))
     vertex = faces.reshape(-1)
     group = labels * 2 + (corner_sign < 0)
     if keep is not None:
         group = np.where(np.asarray(keep, bool)[vertex], -1, group)
-    out_key = vertex * (2 * int(labels.max()) + 3) + group + 1
-    unique_key, first, inverse = np.unique(out_key, return_index=True, return_inverse=True)
-    normals = corner_normal[first]
+    out_key = vertex * (2 * n_groups + 1) + group + 1
+    _, first, inverse = np.unique(out_key, return_index=True, return_inverse=True)
+    normals = corner_sign[first, None] * group_unit[labels[first]]
     if keep is not None:
         normals[np.asarray(keep, bool)[vertex[first]]] = 0.0
     return vertex[first], normals, inverse.reshape(-1, 3).astype(np.int64), n_crease_edges
