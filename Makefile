@@ -23,7 +23,7 @@ install: $(VENV)/.installed
 install-test: $(VENV)/.installed-test
 
 demo: sysdeps install
-	$(BIN)/python -m renderer.demo --out $(OUT)
+	$(BIN)/python -m renderer.cli.demo --out $(OUT)
 
 test: install-test
 	@OPTIONAL_DEBS="xvfb xdotool" sh .ci/sysdeps.sh

@@ -86,7 +86,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="bench/results")
     args = ap.parse_args(argv)
 
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
     from renderer.scene import parse_scene
 
     renderer = Renderer()

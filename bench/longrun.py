@@ -3,7 +3,7 @@
 Two workloads, each sampled every ``--every`` iterations:
 
 - turntable: ``--frames`` frames of the default scene (teapot, pen-and-ink array mode unless
-  ``--shader``) at ``--size``², rendered by one ``renderer.pipeline.Renderer`` with the camera's phi
+  ``--shader``) at ``--size``², rendered by one ``renderer.gpu.pipeline.Renderer`` with the camera's phi
   advancing every frame (a full turn);
 - atlases: ``--atlases`` calls of ``hatchgen.tam.make_atlas`` (style cycling crosshatch, stipple,
   bricks; seed = iteration) at ``--atlas-size``², each written with ``write_atlas`` into a temporary
@@ -85,7 +85,7 @@ def turntable(*, frames=1000, size=128, shader="penink", every=25, warmup=0.1, p
     """Render ``frames`` frames of a turntable in one Renderer; return samples and growth figures."""
     import math
 
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
     from renderer.scene import load_scene
 
     scene = load_scene(None, overrides={"output.size": [size, size], "style.shader": shader,

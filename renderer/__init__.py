@@ -11,9 +11,9 @@ _API = {
     "Scene": "renderer.scene",
     "load_scene": "renderer.scene",
     "effects": "renderer.scene",
-    "create_context": "renderer.context",
-    "Renderer": "renderer.pipeline",
-    "render": "renderer.pipeline",
+    "create_context": "renderer.gpu.context",
+    "Renderer": "renderer.gpu.pipeline",
+    "render": "renderer.gpu.pipeline",
 }
 
 __all__ = sorted(_API)

@@ -23,7 +23,7 @@ def _isolated_cache(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def gl_session():
-    from renderer.context import create_context
+    from renderer.gpu.context import create_context
 
     ctx = create_context()
     yield ctx
@@ -41,7 +41,7 @@ def gl_ctx(gl_session):
 @pytest.fixture(scope="module")
 def renderer(gl_session):
     """A Renderer on the suite's one context, per test module (its caches are released after the module)."""
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     r = Renderer(gl_session)
     yield r

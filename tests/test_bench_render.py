@@ -6,8 +6,8 @@ import io
 
 import numpy as np
 
-from renderer import bench as rb
-from renderer import bench_costs as rc
+from renderer.bench import sweep as rb
+from renderer.bench import costs as rc
 
 
 def small(size=64, samples=0, **changes):

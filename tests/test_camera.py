@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hatchgen.errors import InputError
-from renderer.camera import (
+from renderer.scene.camera import (
     R_MAX,
     R_MIN,
     THETA_MAX,

@@ -8,7 +8,7 @@ import pytest
 
 from hatchgen.atlas import Atlas
 from hatchgen.mips import box_chain
-from renderer.contact import LINE_HEIGHT, contact_sheet, label_height
+from renderer.measure.contact import LINE_HEIGHT, contact_sheet, label_height
 
 
 def gray_atlas(darkness, *, size=16, name="gray"):
@@ -66,13 +66,13 @@ def test_contact_sheet_title_and_errors():
 
 # -- compare on a tiny scene -------------------------------------------------
 def tiny_sphere(size=64):
-    from renderer.compare import tone_scene
+    from renderer.measure.compare import tone_scene
 
     return tone_scene(overrides={"output.size": [size, size], "output.samples": 0})
 
 
 def test_compare_tiny_scene_two_atlases(renderer):
-    from renderer.compare import compare, format_table, metrics_json
+    from renderer.measure.compare import compare, format_table, metrics_json
 
     scene = tiny_sphere(64)
     ordered = gray_atlas([0.0, 0.2, 0.4, 0.6, 0.8], name="ordered")
@@ -100,7 +100,7 @@ def test_compare_tiny_scene_two_atlases(renderer):
 
 
 def test_artifact_sees_aliasing_of_fine_stripes(renderer):
-    from renderer.compare import compare
+    from renderer.measure.compare import compare
 
     scene = tiny_sphere(64).replace(**{"style.filter": "nearest", "style.uv_scale": [4.0, 4.0]})
     flat = gray_atlas([0.0, 0.125, 0.25, 0.375, 0.5], size=32, name="flat")
@@ -111,7 +111,7 @@ def test_artifact_sees_aliasing_of_fine_stripes(renderer):
 
 
 def test_downsample_is_area_mean():
-    from renderer.compare import downsample
+    from renderer.measure.compare import downsample
 
     img = np.arange(64, dtype=float).reshape(8, 8)
     assert downsample(img, 4)[0, 0] == img[:4, :4].mean()

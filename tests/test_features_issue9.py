@@ -31,7 +31,7 @@ def spearman_of_tone(renderer, s, window=7, bins=10):
     image = renderer.render(s).mean(axis=-1) / 255.0
     g = renderer.gbuffer(s)
     try:
-        from renderer.tonecurve import tone_curve
+        from renderer.measure.tonecurve import tone_curve
 
         return float(tone_curve(g["lighting"], image, g["mask"], window=window, bins=bins)["spearman"])
     except ImportError:  # pragma: no cover - own small version

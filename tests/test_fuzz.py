@@ -83,9 +83,9 @@ def test_toml_writer_round_trips():
 def _scene_keys():
     import dataclasses
 
-    from renderer import scene
+    from renderer.scene.sections import SECTIONS
 
-    return {name: [f.name for f in dataclasses.fields(cls)] for name, cls in scene._SECTIONS.items()}
+    return {name: [f.name for f in dataclasses.fields(cls)] for name, cls in SECTIONS.items()}
 
 
 scalars = st.one_of(

@@ -51,7 +51,7 @@ def golden_atlas(size=128, tones=5):
 def renderer(gl_session):
     if "llvmpipe" not in gl_session.info["GL_RENDERER"]:
         pytest.skip(f"goldens are llvmpipe images; this GL is {gl_session.info['GL_RENDERER']!r}")
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     r = Renderer(gl_session)
     yield r
@@ -62,7 +62,7 @@ def renderer(gl_session):
 def test_golden(renderer, gl_ctx, name):
     from skimage.metrics import structural_similarity
 
-    from renderer.cli.render import write_png
+    from renderer.cli.helpers import write_png
 
     scene = parse_scene({}).replace(**{
         "output.size": [128, 128], "output.samples": 4, "mesh.tessellation": 6, "camera.r": 3.2,

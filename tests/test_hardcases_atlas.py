@@ -15,7 +15,7 @@ import pytest
 
 from hatchgen.presets import load_ramp
 from hatchgen.tam import make_atlas
-from renderer import reference as ref
+from renderer.measure import reference as ref
 from renderer.meshes.primitives import quad
 from test_hardcases_gl import COLOUR_TOL, FACE_ON, Checked, material_of, reference_vectors, scene
 
@@ -25,7 +25,7 @@ INDEX_EPS = 1e-5
 
 @pytest.fixture(scope="module")
 def gl(gl_session):
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     r = Renderer(gl_session)
     yield Checked(r)

@@ -1,11 +1,11 @@
-"""Issue 6 hard cases on the GL side: llvmpipe output against the float64 reference (renderer.reference).
+"""Issue 6 hard cases on the GL side: llvmpipe output against the float64 reference (renderer.measure.reference).
 
 Two levels of test:
 
 - *probes*: the production chunks ``common.glsl`` + ``lighting_pars.glsl`` compiled into a 1x1 float32
   program, fed exact inputs (L + V = 0, |L| = 0, N·H = 1 ...) and compared with
-  :func:`renderer.reference.shading_vectors`; a naive GLSL next to it shows what the unguarded formula gives.
-- *renders*: tiny frames (32-96 px) through :class:`renderer.pipeline.Renderer`; every frame goes through
+  :func:`renderer.measure.reference.shading_vectors`; a naive GLSL next to it shows what the unguarded formula gives.
+- *renders*: tiny frames (32-96 px) through :class:`renderer.gpu.pipeline.Renderer`; every frame goes through
   :func:`check_frame` (no NaN in the G-buffer, no NaN-coloured = black pixel where the reference is not black).
 
 Tolerances (GL float32 vs reference float64 evaluated on GL's own G-buffer): probes 2e-6 on N·L, N·V and the
@@ -21,7 +21,7 @@ from scipy import ndimage
 from hatchgen.atlas import Atlas
 from hatchgen.errors import InputError
 from hatchgen.mips import box_chain
-from renderer import reference as ref
+from renderer.measure import reference as ref
 from renderer.meshes.mesh import Mesh
 from renderer.meshes.primitives import quad, sphere
 from renderer.scene import parse_scene
@@ -100,7 +100,7 @@ class Checked:
 
 @pytest.fixture(scope="module")
 def gl(gl_session):
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     r = Renderer(gl_session)
     yield Checked(r)
@@ -129,7 +129,7 @@ class Probe:
     def __init__(self, ctx):
         import moderngl
 
-        from renderer.shaderlib import SHADER_DIR
+        from renderer.gpu.shaderlib import SHADER_DIR
 
         self.ctx, self.moderngl = ctx, moderngl
         chunks = "".join((SHADER_DIR / "chunks" / f"{n}.glsl").read_text() for n in ("common", "lighting_pars"))
@@ -244,7 +244,7 @@ def test_light_sweep_through_l_plus_v_zero_is_continuous(gl, gl_ctx):
     factor specular from behind would flicker in as H swings.
     """
     s = scene(**{"camera.theta": 1.3, "camera.phi": 0.4, "material.shininess": 8.0})
-    from renderer.pipeline import camera_setup
+    from renderer.gpu.pipeline import camera_setup
 
     eye = camera_setup(s)["eye"]
     axis = eye / np.linalg.norm(eye)
@@ -452,7 +452,7 @@ def test_camera_and_light_clamps_render_finite(gl, gl_ctx, changes, clamped):
     """θ at the poles (view ∥ up: naive look_at's cross(forward, up) = 0 -> NaN matrix), r <= 0 (naive:
     eye at the target, 0/0), r = 1e6 (the scene maximum): clamped with a note, finite matrices, the frame
     equals the reference."""
-    from renderer.pipeline import camera_setup
+    from renderer.gpu.pipeline import camera_setup
 
     s = scene(**changes)
     setup = camera_setup(s)
@@ -639,7 +639,7 @@ def test_two_million_triangles_render_once():
     """2M-face sphere: upload and one 64x64 frame, equal to the reference, in a few seconds."""
     import time
 
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     mesh = sphere(1002)
     assert mesh.n_faces >= 1_000_000

@@ -15,13 +15,13 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from renderer import reference as ref
+from renderer.measure import reference as ref
 from test_hardcases_gl import COLOUR_TOL, Checked, flat_tone_atlas, reference_vectors, scene
 
 
 @pytest.fixture(scope="module")
 def gl(gl_session):
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     r = Renderer(gl_session)
     yield Checked(r)

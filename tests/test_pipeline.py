@@ -1,4 +1,4 @@
-"""renderer.pipeline on llvmpipe: GL output against the float64 reference, tone behaviour, uploads, laziness."""
+"""renderer.gpu.pipeline on llvmpipe: GL output against the float64 reference, tone behaviour, uploads, laziness."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,7 +8,7 @@ from scipy import ndimage
 from hatchgen.atlas import Atlas
 from hatchgen.errors import InputError
 from hatchgen.mips import box_chain
-from renderer import reference as ref
+from renderer.measure import reference as ref
 from renderer.scene import parse_scene
 
 
@@ -188,7 +188,7 @@ def test_only_used_ramps_and_atlases_are_generated(gl_ctx, tmp_path, monkeypatch
     from hatchgen import presets
 
     monkeypatch.setenv("HATCHGEN_CACHE", str(tmp_path / "cache"))  # empty cache: every use is a miss
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     renderer = Renderer(gl_ctx)  # nothing cached in memory either
     start = len(presets.GENERATED)
@@ -233,7 +233,7 @@ def test_bad_inputs_are_input_errors(renderer, gl_ctx):
 
 
 def test_missing_egl_library_gives_actionable_message():
-    from renderer.context import GLContextError, create_context
+    from renderer.gpu.context import GLContextError, create_context
 
     with pytest.raises(GLContextError) as info:
         create_context(libegl="/nonexistent/libEGL.so.1")

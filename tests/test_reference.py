@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hatchgen.errors import InputError
-from renderer.camera import orbit_position
-from renderer.reference import (
+from renderer.scene.camera import orbit_position
+from renderer.measure.reference import (
     Material,
     lighting,
     penink_band_margin,

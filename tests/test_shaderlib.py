@@ -1,11 +1,11 @@
-"""renderer.shaderlib: includes, strict feature names, inactive blocks stripped, every program compiles."""
+"""renderer.gpu.shaderlib: includes, strict feature names, inactive blocks stripped, every program compiles."""
 from __future__ import annotations
 
 import itertools
 
 import pytest
 
-from renderer.shaderlib import FEATURES, SHADER_FEATURES, ShaderCompositionError, compose
+from renderer.gpu.shaderlib import FEATURES, SHADER_FEATURES, ShaderCompositionError, compose
 
 
 def write(root, name, text):

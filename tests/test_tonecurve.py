@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from renderer import tonecurve as tc
+from renderer.measure import tonecurve as tc
 
 
 def ramp(h=48, w=96):

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from renderer import turntable as tt
+from renderer.measure import turntable as tt
 
 
 def scene(**changes):
-    from renderer.bench import base_scene
+    from renderer.bench.sweep import base_scene
 
     return base_scene(size=64, samples=0, atlas_size=64, **changes)
 

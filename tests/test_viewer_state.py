@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from renderer.camera import R_MIN, THETA_MAX, THETA_MIN, orbit_position
+from renderer.scene.camera import R_MIN, THETA_MAX, THETA_MIN, orbit_position
 from renderer.scene import parse_scene
-from renderer.viewer_state import SCENE_R_MAX, ViewerState, help_text
+from renderer.viewer.state import SCENE_R_MAX, ViewerState, help_text
 
 BASE = parse_scene({"output": {"size": [32, 32], "samples": 0}, "camera": {"r": 6.0}})
 
@@ -156,7 +156,7 @@ def test_any_mouse_sequence_keeps_orbits_in_range(sequence):
 def test_switching_styles_generates_only_what_each_style_needs(gl_ctx, tmp_path, monkeypatch):
     """Keys through the state, frames through the Renderer, generation seen in hatchgen.presets.GENERATED."""
     from hatchgen import presets
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     monkeypatch.setenv("HATCHGEN_CACHE", str(tmp_path / "cache"))  # empty cache: every use is a miss
     scene = parse_scene({"output": {"size": [24, 24], "samples": 0}, "style": {"atlas_size": 32}})

@@ -136,7 +136,7 @@ def _load(path) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def offscreen(gl_session):
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     renderer = Renderer(gl_session)  # the suite's one context: a second one would steal "current"
     yield renderer
@@ -291,8 +291,8 @@ def test_a_state_that_cannot_draw_goes_back_to_the_last_good_one():
 
     from hatchgen.errors import InputError
     from renderer.scene import parse_scene
-    from renderer.viewer import Viewer
-    from renderer.viewer_state import ViewerState
+    from renderer.viewer.window import Viewer
+    from renderer.viewer.state import ViewerState
 
     class FakeRenderer:
         def __init__(self):

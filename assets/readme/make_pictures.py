@@ -15,7 +15,7 @@ SCENES = ROOT / "assets" / "scenes"
 
 
 def save(name, image):
-    from renderer.cli.render import write_png
+    from renderer.cli.helpers import write_png
 
     path = write_png(HERE / name, np.ascontiguousarray(image))
     print(f"wrote {path.relative_to(ROOT)}")
@@ -24,8 +24,8 @@ def save(name, image):
 def main() -> int:
     from hatchgen.presets import load_atlas
     from hatchgen.tam import make_atlas
-    from renderer.contact import contact_sheet
-    from renderer.pipeline import Renderer
+    from renderer.measure.contact import contact_sheet
+    from renderer.gpu.pipeline import Renderer
     from renderer.scene import load_scene
 
     # 1. atlases: the five presets, level 0 strips, lightest left

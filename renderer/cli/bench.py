@@ -27,9 +27,9 @@ def _log(message: str) -> None:
 def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, frames=None, log=_log) -> dict:
     """Run the sweep, the done-when figures and (full run) scaling and effect cost; return rows and notes."""
     from hatchgen.benchkit import growth_exponent, machine_info
-    from renderer import bench as rb
-    from renderer import bench_costs as rc
-    from renderer.pipeline import Renderer
+    from renderer.bench import sweep as rb
+    from renderer.bench import costs as rc
+    from renderer.gpu.pipeline import Renderer
 
     renderer = Renderer()
     try:
@@ -63,7 +63,7 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
 def write_results(result: dict, out_dir, *, name: str) -> list:
     """DIR/<name>.csv, .md, .png (+ _headline.csv, and in a full run _scaling.csv, _effects.csv)."""
     from hatchgen.benchkit import machine_header, markdown_table, plot_pareto, write_csv, write_text
-    from renderer import bench as rb
+    from renderer.bench import sweep as rb
 
     out_dir, info = Path(out_dir), result["info"]
     machine = {c: info[c] for c in ("renderer", "cpu", "gpu", "date")}
@@ -115,7 +115,7 @@ Examples:
 \b
 Writes DIR/render_bench.csv, .md, .png, _headline.csv (+ _scaling.csv, _effects.csv in
 a full run; render_bench_quick.* with --quick) and prints the Markdown table.
-Definitions of error, flicker and time: python -m pydoc renderer.bench""")
+Definitions of error, flicker and time: python -m pydoc renderer.bench.sweep""")
 @click.option("--quick", is_flag=True, help="256² sweep and done-when figures only (full adds sizes to 2048², scaling, effects).")
 @click.option("--out", "out_dir", default="bench/results", show_default=True, type=click.Path(file_okay=False),
               help="Output directory.")
@@ -128,7 +128,7 @@ def bench(quick, out_dir, name, headline_size, no_peer, frames):
     measure error against a supersampled ground truth, turntable flicker and frame time
     of each configuration in one run; mark the Pareto front."""
     from hatchgen.benchkit import markdown_table
-    from renderer.cli.render import parse_size
+    from renderer.cli.helpers import parse_size
 
     size = tuple(parse_size(headline_size))
     Path(out_dir).mkdir(parents=True, exist_ok=True)

@@ -7,50 +7,11 @@ from pathlib import Path
 import click
 
 from hatchgen.errors import InputError
+from renderer.cli.helpers import check_out, input_files, load_atlases, parse_size_range, write_png
 
-__all__ = ["compare", "parse_size_range", "check_out", "load_atlases"]
+__all__ = ["compare"]
 
 SIZE_RANGE = (16, 2048)  # the 4x artifact reference must fit GL's 8192 limit of a scene
-
-
-def parse_size_range(text: str, lo: int, hi: int, *, what: str = "--size") -> list:
-    """``"WxH"`` -> [W, H] with each side in ``lo..hi``: :func:`renderer.cli.render.parse_size`."""
-    from renderer.cli.render import parse_size
-
-    return parse_size(text, lo, hi, what=what)
-
-
-def check_out(path, *, what: str, suffix: str, inputs=()) -> Path:
-    """An output file path whose directory exists and is writable, with the right suffix, and that is not
-    one of ``inputs`` (else InputError). See :func:`hatchgen.io.atomic.check_output_file`."""
-    from hatchgen.io.atomic import check_output_file
-
-    return check_output_file(path, what=what, suffixes=(suffix,), inputs=inputs)
-
-
-def input_files(scene_file, atlas_specs=()) -> list:
-    """Files a command reads: the scene file and, for each ``--atlas`` .json, every file that atlas names."""
-    from hatchgen.io.png_json import atlas_files
-
-    files = [Path(scene_file)] if scene_file else []
-    for spec in atlas_specs:
-        if spec and str(spec).endswith(".json"):
-            files.extend(atlas_files(Path(spec)))
-    return files
-
-
-def load_atlases(specs, scene) -> list:
-    """Load each ``--atlas`` spec (preset, seed key or .json path, relative to the working directory)."""
-    from hatchgen.presets import load_atlas
-
-    st = scene.style
-    out = []
-    for spec in specs:
-        if spec.endswith(".json") or "/" in spec:
-            spec = str(Path(spec).resolve())
-        out.append(load_atlas(spec, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed,
-                              what="--atlas"))
-    return out
 
 
 def _label(entry) -> list:
@@ -91,10 +52,9 @@ def compare(scene_file, atlases, modes, size, out, metrics):
           --atlas comic --mode seed --mode array --out out/sheet.png --metrics out/metrics.json
     """
     from hatchgen.io.atomic import atomic_write_bytes
-    from renderer.cli.render import write_png
-    from renderer.compare import compare as run_compare
-    from renderer.compare import format_table, metrics_json
-    from renderer.contact import contact_sheet
+    from renderer.measure.compare import compare as run_compare
+    from renderer.measure.compare import format_table, metrics_json
+    from renderer.measure.contact import contact_sheet
     from renderer.scene import load_scene
 
     inputs = input_files(scene_file, atlases)
@@ -120,7 +80,7 @@ def compare(scene_file, atlases, modes, size, out, metrics):
             if atlas.tones != 5:
                 raise InputError(f"--atlas: {spec!r} has {atlas.tones} tones; --mode seed needs 5 "
                                  "(allowed: 5-tone atlases, or --mode array only)")
-    from renderer.compare import atlas_label
+    from renderer.measure.compare import atlas_label
 
     labels = [atlas_label(a) for a in atlases]
     entries = run_compare(scene, loaded, modes=modes, labels=labels,

@@ -1,62 +1,16 @@
 """``hatchrender render``: render a scene (or the default teapot) to a PNG; flags override the scene."""
 from __future__ import annotations
 
-import io
 import sys
 from pathlib import Path
 
 import click
 
 from hatchgen.errors import InputError
+from renderer.cli.helpers import parse_size, scene_inputs, write_png
 from renderer.scene import MODES, SHADERS
 
-__all__ = ["render", "parse_size", "write_png", "scene_inputs"]
-
-
-def parse_size(text: str, lo: int = 1, hi: int = 8192, *, what: str = "--size") -> list:
-    """``"WxH"`` -> [W, H] with each side in ``lo..hi`` (surrounding blanks ignored); InputError otherwise.
-
-    Examples
-    --------
-    >>> parse_size("640x480")
-    [640, 480]
-    >>> parse_size("8x8", 16, 2048)
-    Traceback (most recent call last):
-    ...
-    hatchgen.errors.InputError: --size: '8x8' is out of range (allowed: WxH with each side 16..2048)
-    """
-    parts = str(text).strip().lower().split("x")
-    if len(parts) != 2 or not all(p.isdigit() for p in parts):
-        raise InputError(f"{what}: {text!r} is not WxH (allowed: e.g. 1024x1024, each side {lo}..{hi})")
-    size = [int(p) for p in parts]
-    if not all(lo <= v <= hi for v in size):
-        raise InputError(f"{what}: {text!r} is out of range (allowed: WxH with each side {lo}..{hi})")
-    return size
-
-
-def write_png(path: Path, image) -> Path:
-    """Atomic, deterministic PNG (no metadata, compress_level 6)."""
-    from PIL import Image
-
-    from hatchgen.io.atomic import atomic_write_bytes
-
-    buf = io.BytesIO()
-    Image.fromarray(image).save(buf, format="PNG", compress_level=6)
-    return atomic_write_bytes(Path(path), buf.getvalue())
-
-
-def scene_inputs(scene) -> list:
-    """Files a scene reads: the mesh file and the atlas JSON with every file it names."""
-    from hatchgen.io.png_json import atlas_files
-
-    inputs = []
-    if Path(scene.mesh.source).suffix:
-        inputs.append(Path(scene.mesh.source))
-    specs = [scene.style.atlas] + [scene.part(p.name).style.atlas for p in scene.parts]
-    for spec in specs:
-        if isinstance(spec, str) and spec.endswith(".json"):
-            inputs.extend(atlas_files(spec))
-    return inputs
+__all__ = ["render"]
 
 
 @click.command("render")
@@ -111,7 +65,7 @@ def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta
     scene = load_scene(scene_file, overrides=overrides)
     check_output_file(out_path, what="--out", suffixes=(".png",), inputs=scene_inputs(scene))
 
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     renderer = Renderer()
     try:

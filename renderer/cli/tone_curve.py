@@ -52,12 +52,12 @@ def plot_curve(stats: dict, *, title: str = "") -> bytes:
 
 
 def run_tone_curve(scene, atlas, *, window="auto", renderer=None) -> dict:
-    """Render ``scene`` with ``atlas`` and return the tone-curve stats (see :mod:`renderer.tonecurve`)."""
-    from renderer.compare import measure_tone
+    """Render ``scene`` with ``atlas`` and return the tone-curve stats (see :mod:`renderer.measure.tonecurve`)."""
+    from renderer.measure.compare import measure_tone
 
     own = renderer is None
     if own:
-        from renderer.pipeline import Renderer
+        from renderer.gpu.pipeline import Renderer
 
         renderer = Renderer()
     try:
@@ -97,9 +97,9 @@ def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
       hatchrender tone-curve --atlas comic --size 256x256 --json --out out/c.png
     """
     from hatchgen.io.atomic import atomic_write_bytes
-    from renderer.cli.compare import check_out, input_files, load_atlases, parse_size_range
-    from renderer.compare import atlas_label, tone_scene
-    from renderer.tonecurve import curve_json
+    from renderer.cli.helpers import check_out, input_files, load_atlases, parse_size_range
+    from renderer.measure.compare import atlas_label, tone_scene
+    from renderer.measure.tonecurve import curve_json
 
     out_path = check_out(out, what="--out", suffix=".png", inputs=input_files(scene_file, [atlas] if atlas else []))
     if window != "auto":

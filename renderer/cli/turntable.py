@@ -58,13 +58,13 @@ def turntable(scene_file, frames, degrees, size, fps, window, out):
     """Render SCENE_FILE (TOML; default: the teapot in pen-and-ink) while the camera
     orbits the Y axis, write the animation to --out and print its flicker: the mean
     |change| of windowed brightness between consecutive frames (0 = nothing changes)."""
-    from renderer.cli.render import parse_size
-    from renderer.pipeline import Renderer
+    from renderer.cli.helpers import parse_size
+    from renderer.gpu.pipeline import Renderer
     from renderer.scene import load_scene
-    from renderer.turntable import flicker, render_turntable
+    from renderer.measure.turntable import flicker, render_turntable
 
     from hatchgen.io.atomic import check_output_file
-    from renderer.cli.render import scene_inputs
+    from renderer.cli.helpers import scene_inputs
 
     out_path = check_output_file(out, what="--out", suffixes=(".gif", ".mp4"),
                                  inputs=[scene_file] if scene_file else [])

@@ -23,7 +23,7 @@ def window_size(scene_size, requested=None) -> list:
     >>> window_size((1024, 1024), "300x200")
     [300, 200]
     """
-    from renderer.cli.render import parse_size
+    from renderer.cli.helpers import parse_size
 
     if requested is not None:
         return parse_size(requested)
@@ -66,6 +66,6 @@ def view(scene_file, mesh, size, screenshot_dir):
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
         raise InputError("DISPLAY: not set (allowed: an X display, e.g. DISPLAY=:0; headless: "
                          "Xvfb :99 -screen 0 1024x768x24 +extension GLX & DISPLAY=:99 hatchrender view)")
-    from renderer.viewer import Viewer
+    from renderer.viewer.window import Viewer
 
     return Viewer(scene, screenshot_dir=screenshot_dir).run()

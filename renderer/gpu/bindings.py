@@ -9,17 +9,17 @@ from __future__ import annotations
 
 from hatchgen.errors import InputError
 from renderer.gpu import programs as gp
-from renderer.scene_effects import effects
+from renderer.scene.effects import effects
 
 __all__ = ["uniform_values", "texture_units", "bind_scene"]
 
 
 def uniform_values(scene, setup: dict) -> dict:
-    """Uniform name -> value for ``scene`` framed by ``setup`` (:func:`renderer.pipeline.camera_setup`).
+    """Uniform name -> value for ``scene`` framed by ``setup`` (:func:`renderer.gpu.pipeline.camera_setup`).
 
     Examples
     --------
-    >>> from renderer.pipeline import camera_setup
+    >>> from renderer.gpu.pipeline import camera_setup
     >>> from renderer.scene import parse_scene
     >>> s = parse_scene({"style": {"atlas_size": 256, "uv_scale": 2}})
     >>> values = uniform_values(s, camera_setup(s))

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from renderer.shaderlib import compose
+from renderer.gpu.shaderlib import compose
 
 __all__ = ["crease_edges", "ExtraPasses", "LINE_LIFT"]
 

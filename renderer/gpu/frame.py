@@ -1,6 +1,6 @@
 """A frame's render targets: the colour framebuffers (MSAA draw + resolve), the float G-buffer, readback, release.
 
-Targets are cached in a dict the :class:`~renderer.pipeline.Renderer` owns,
+Targets are cached in a dict the :class:`~renderer.gpu.pipeline.Renderer` owns,
 keyed ``("color", size, samples)`` -> ``(draw, resolve)`` (the same
 framebuffer twice without MSAA) and ``("gbuffer", size)`` -> framebuffer.
 """

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from renderer.shaderlib import SHADER_FEATURES, compose
+from renderer.gpu.shaderlib import SHADER_FEATURES, compose
 
 __all__ = ["program_sources", "build_program", "mesh_buffers", "build_vao", "set_uniform"]
 

@@ -2,7 +2,7 @@
 
 Each is made on first use only (an atlas or ramp is generated through
 :mod:`hatchgen.presets`, disk-cached) and kept in a dict the
-:class:`~renderer.pipeline.Renderer` owns, so frames after the first upload
+:class:`~renderer.gpu.pipeline.Renderer` owns, so frames after the first upload
 nothing. Keys are plain tuples: ``("atlas", spec, size, tones, mips, seed)``
 for an :class:`~hatchgen.atlas.Atlas`, ``(layout, id(atlas))`` for its
 ``(texture, has_mips)``, ``("ramp", kind, options)`` for a ramp texture,

@@ -6,10 +6,10 @@ atlas metrics
     From :func:`hatchgen.measure.measure_atlas`: ``monotonicity_margin``,
     ``mip_drift``, ``nesting_loss``, ``seam_ratio`` (definitions there).
 tone
-    The rendered tone curve (:func:`renderer.tonecurve.tone_curve`) on the
+    The rendered tone curve (:func:`renderer.measure.tonecurve.tone_curve`) on the
     *tone scene* (default: the lit sphere of ``assets/scenes/sphere_tone.toml``,
     no highlights, no silhouettes) in the entry's mode, with the window
-    :func:`renderer.tonecurve.stroke_window` derives from the atlas:
+    :func:`renderer.measure.tonecurve.stroke_window` derives from the atlas:
     ``spearman``, ``reversal``, ``tonal_range``, ``monotone``, ``window``.
 artifact
     How far the frame is from a 4×-supersampled render of the same scene and
@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from renderer import tonecurve as tc
+from renderer.measure import tonecurve as tc
 
 __all__ = ["SPHERE_TONE", "ATLAS_METRICS", "tone_scene", "atlas_label", "downsample", "artifact",
            "measure_tone", "compare", "metrics_json", "format_table"]
@@ -141,7 +141,7 @@ def compare(scene, atlases, *, modes=("array",), renderer=None, supersample: int
         What to render (its ``[style].mode`` is replaced by each mode).
     atlases : sequence of hatchgen.atlas.Atlas
     modes : sequence of ``"seed"`` / ``"array"``
-    renderer : renderer.pipeline.Renderer, optional
+    renderer : renderer.gpu.pipeline.Renderer, optional
         Reused for all frames (default: a temporary one).
     supersample : int
         Factor of the artifact reference render (0 or 1: no artifact measure).
@@ -164,7 +164,7 @@ def compare(scene, atlases, *, modes=("array",), renderer=None, supersample: int
 
     own = renderer is None
     if own:
-        from renderer.pipeline import Renderer
+        from renderer.gpu.pipeline import Renderer
 
         renderer = Renderer()
     if tone is None:

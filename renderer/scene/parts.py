@@ -1,7 +1,7 @@
 """Mesh parts in scene files: ``[parts.<group>]`` tables of per-part [style] and [material] overrides.
 
 A part table may set any [style] or [material] key except the whole-frame
-ones (:data:`~renderer.scene_sections.FRAME_STYLE_KEYS`). Each table is
+ones (:data:`~renderer.scene.sections.FRAME_STYLE_KEYS`). Each table is
 validated as the scene with its overrides applied, so its errors read like
 the scene's own, with ``[parts.<group>]`` in place of the section.
 :meth:`renderer.scene.Scene.part` gives the scene one part is drawn with.
@@ -24,8 +24,8 @@ import difflib
 from pathlib import Path
 
 from hatchgen.errors import InputError
-from renderer.scene_checks import _fail
-from renderer.scene_sections import FRAME_STYLE_KEYS, MATERIAL_KEYS, SECTIONS, PartSection, StyleSection
+from renderer.scene.checks import _fail
+from renderer.scene.sections import FRAME_STYLE_KEYS, MATERIAL_KEYS, SECTIONS, PartSection, StyleSection
 
 __all__ = ["part_data", "replace_part", "parse_parts"]
 
@@ -81,16 +81,16 @@ def replace_part(data: dict, key: str, value) -> None:
         parts.setdefault(name, {})[sub] = value
 
 
-def parse_parts(raw, data: dict, base: Path, resolved: bool) -> tuple:
+def parse_parts(raw, data: dict, base: Path, resolved: bool, *, validate) -> tuple:
     """Validate [parts.<group>] tables: each key is a [style] or [material] key (frame keys excluded).
 
     ``data`` is the whole scene dict the parts override; ``base`` and ``resolved``
-    are :func:`~renderer.scene.parse_scene`'s. Returns one
-    :class:`~renderer.scene_sections.PartSection` per table, holding the
+    are :func:`~renderer.scene.parse_scene`'s, and ``validate`` is ``parse_scene`` itself (passed in,
+    so this module does not import the parser that imports it): each part is validated as the whole
+    scene with its overrides applied. Returns one
+    :class:`~renderer.scene.sections.PartSection` per table, holding the
     validated (and resolved) values.
     """
-    from renderer.scene import parse_scene  # parts are validated as whole scenes
-
     if not isinstance(raw, dict):
         _fail("[parts]", raw, "is not a table", "[parts.<group>] tables, one per mesh group")
     style_keys = [f.name for f in dataclasses.fields(StyleSection) if f.name not in FRAME_STYLE_KEYS]
@@ -111,7 +111,7 @@ def parse_parts(raw, data: dict, base: Path, resolved: bool) -> tuple:
         for key, value in table.items():
             merged.setdefault(_section_of(key), {})[key] = value
         try:
-            scene = parse_scene(merged, base_dir=base, resolved=resolved)
+            scene = validate(merged, base_dir=base, resolved=resolved)
         except InputError as exc:
             msg = str(exc).replace("[style]", where).replace("[material]", where)
             raise InputError(msg) from None

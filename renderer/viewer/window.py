@@ -1,11 +1,11 @@
-"""The interactive viewer: a pyglet window on the same :class:`~renderer.pipeline.Renderer` as ``render``.
+"""The interactive viewer: a pyglet window on the same :class:`~renderer.gpu.pipeline.Renderer` as ``render``.
 
-The window's GL context is attached through :func:`renderer.context.create_context`
+The window's GL context is attached through :func:`renderer.gpu.context.create_context`
 (``window=True``), the Renderer draws the scene into its own offscreen
 framebuffer (MSAA resolved) exactly as for ``hatchrender render``, and the
 result is blitted into the window's back buffer (``ctx.copy_framebuffer``):
 there is no second copy of the shading code. Events go through the GL-free
-:class:`~renderer.viewer_state.ViewerState`. A frame is drawn only when the
+:class:`~renderer.viewer.state.ViewerState`. A frame is drawn only when the
 state changed or the window was exposed or resized; resizing releases the old
 framebuffers (re-created at the new size by the next draw).
 
@@ -24,7 +24,7 @@ from pathlib import Path
 
 from hatchgen.errors import InputError
 from renderer.scene import Scene
-from renderer.viewer_state import ViewerState, help_text
+from renderer.viewer.state import ViewerState, help_text
 
 __all__ = ["Viewer", "open_window", "next_screenshot_path", "CAPTION"]
 
@@ -105,8 +105,8 @@ class Viewer:
         self.err = err or sys.stderr
         self.screenshot_dir = Path(screenshot_dir)
         self.window = open_window(scene.output.size)
-        from renderer.context import create_context
-        from renderer.pipeline import Renderer
+        from renderer.gpu.context import create_context
+        from renderer.gpu.pipeline import Renderer
 
         self.ctx = create_context(window=True)
         self.renderer = Renderer(self.ctx)
@@ -208,7 +208,7 @@ class Viewer:
         """Draw, read the window's framebuffer, write it to the next ``hatchrender_<n>.png``; print the path."""
         import numpy as np
 
-        from renderer.cli.render import write_png
+        from renderer.cli.helpers import write_png
 
         self._draw()
         w, h = self.state.scene.output.size

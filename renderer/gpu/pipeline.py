@@ -67,7 +67,7 @@ def camera_setup(scene: Scene) -> dict:
     >>> setup["eye"].round(3).tolist(), setup["view_projection"].shape
     ([5.0, 0.0, 0.0], (4, 4))
     """
-    from renderer import camera as cam
+    from renderer.scene import camera as cam
 
     theta, phi, r, notes = cam.clamp_orbit(scene.camera.theta, scene.camera.phi, scene.camera.r)
     eye = np.asarray(cam.orbit_position(theta, phi, r), np.float64)
@@ -101,7 +101,7 @@ class Renderer:
 
     def __init__(self, ctx=None):
         if ctx is None:
-            from renderer.context import create_context
+            from renderer.gpu.context import create_context
 
             ctx = create_context()
             self._owns_ctx = True

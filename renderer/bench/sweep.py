@@ -1,5 +1,5 @@
 """Render side of the accuracy-versus-time benchmark: the knob sweep (scaling, effect cost and the
-peer row are in :mod:`renderer.bench_costs`).
+peer row are in :mod:`renderer.bench.costs`).
 
 Definitions (every number in the files follows these):
 
@@ -16,10 +16,10 @@ error
     Seed-mode rows are compared with the array-mode truth: their error includes
     what the seed's 5-tile lookup changes.
 ref_error
-    Basic (Phong) rows only: the same mean against :func:`renderer.reference.shade_basic`
+    Basic (Phong) rows only: the same mean against :func:`renderer.measure.reference.shade_basic`
     in float64 from the GL G-buffer (pixels whose 3x3 neighbourhood is covered).
 flicker
-    :func:`renderer.turntable.excess_flicker` over a slow turntable
+    :func:`renderer.measure.turntable.excess_flicker` over a slow turntable
     (``DEGREES_PER_FRAME`` = 2° a frame) against the ground-truth turntable:
     frame-to-frame change of 8x8-windowed brightness not explained by the motion.
 ms
@@ -150,7 +150,7 @@ def image_error(image, truth, mask) -> float:
 
 def reference_error(renderer, scene, image, *, mesh=None) -> float:
     """Basic shader: mean |image − float64 reference shading| over pixels whose 3x3 neighbourhood is covered."""
-    from renderer import reference as ref
+    from renderer.measure import reference as ref
 
     g = renderer.gbuffer(scene, mesh=mesh)
     m, li = scene.material, scene.light
@@ -179,7 +179,7 @@ class Truths:
         return self._cache[key]
 
     def turntable(self, scene, *, frames: int, degrees: float, mesh=None) -> list:
-        from renderer.turntable import render_turntable
+        from renderer.measure.turntable import render_turntable
 
         t = truth_scene(scene, factor=truth_factor(scene, supersample=self.supersample))
         key = self._key("turntable", t, mesh, frames, degrees)
@@ -216,7 +216,7 @@ def gl_frame(renderer, scene, *, mesh=None, draw=None):
 
     ``draw`` defaults to ``renderer.draw``; pass :func:`flat_draw` for the floor.
     """
-    from renderer.pipeline import _make_current
+    from renderer.gpu.pipeline import _make_current
 
     draw = draw or (lambda s, mesh=None: renderer.draw(s, mesh=mesh))
     ctx, state = renderer.ctx, {}
@@ -288,7 +288,7 @@ def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_fra
               info=None, log=None) -> list:
     """One row per scene: error, ref_error, flicker (accuracy) and ms, readback_ms, gpu_ms (time)."""
     from hatchgen.benchkit import mark_pareto
-    from renderer.turntable import excess_flicker, render_turntable
+    from renderer.measure.turntable import excess_flicker, render_turntable
 
     info = info or {}
     truths = Truths(renderer)

@@ -1,6 +1,6 @@
 """Render benchmark costs: frame time against triangles and pixels, the cost of each effect, and the
 headline figures (pen-and-ink against Phong, flat colour and pyrender). Timing rules as in
-:mod:`renderer.bench`.
+:mod:`renderer.bench.sweep`.
 """
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from renderer.bench import base_scene, config_name, flat_draw, gl_frame, time_frames
+from renderer.bench.sweep import base_scene, config_name, flat_draw, gl_frame, time_frames
 
 __all__ = ["triangle_scaling", "pixel_scaling", "effect_scenes", "effect_cost", "headline", "peer_frame", "peer_ms"]
 
@@ -85,8 +85,8 @@ def peer_frame(scene, *, mesh):
     import pyrender
     import trimesh
 
-    from renderer.camera import clip_planes
-    from renderer.pipeline import camera_setup
+    from renderer.scene.camera import clip_planes
+    from renderer.gpu.pipeline import camera_setup
 
     setup = camera_setup(scene)
     w, h = scene.output.size
@@ -112,8 +112,8 @@ def peer_frame(scene, *, mesh):
 
 _PEER_SCRIPT = """
 import json, sys
-from renderer import bench as rb
-from renderer.bench_costs import peer_frame
+from renderer.bench import sweep as rb
+from renderer.bench.costs import peer_frame
 from renderer.meshes import load_mesh
 scene = rb.base_scene(size=(int(sys.argv[1]), int(sys.argv[2])), samples=4)
 frame, release = peer_frame(scene, mesh=load_mesh(scene.mesh.source, tessellation=scene.mesh.tessellation))

@@ -7,9 +7,9 @@ the closest valid key as a suggestion. Paths (``[mesh].source``,
 ``[style].atlas`` when it ends in ``.json``) resolve relative to the scene file.
 
 This module parses and validates; the sections with their defaults and
-allowed values are :mod:`renderer.scene_sections`, ``[parts.<group>]``
-overrides :mod:`renderer.scene_parts`, :func:`effects`
-:mod:`renderer.scene_effects` (all re-exported here).
+allowed values are :mod:`renderer.scene.sections`, ``[parts.<group>]``
+overrides :mod:`renderer.scene.parts`, :func:`effects`
+:mod:`renderer.scene.effects` (all re-exported here).
 
 Examples
 --------
@@ -30,18 +30,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hatchgen.errors import InputError
-from renderer.scene_checks import _boolean, _choice, _fail, _integer, _number, _vector
-from renderer.scene_effects import effects
-from renderer.scene_parts import parse_parts, part_data, replace_part
-from renderer.scene_sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
+from renderer.scene.checks import _boolean, _choice, _fail, _integer, _number, _vector
+from renderer.scene.effects import effects
+from renderer.scene.parts import parse_parts, part_data, replace_part
+from renderer.scene.sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
                                      MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES, THRESHOLD_CALIBRATIONS,
                                      CameraSection, GoochSection, LightSection, MaterialSection, MeshSection,
                                      OutputSection, PartSection, StyleSection)
-from renderer.scene_sections import SECTIONS as _SECTIONS
+from renderer.scene.sections import SECTIONS as _SECTIONS
 
 __all__ = ["Scene", "load_scene", "parse_scene", "effects", "SHADERS", "MODES", "FILTERS", "BUILTIN_MESHES",
            "ATLAS_PRESETS",
-           # re-exported from renderer.scene_sections, where they are defined
+           # re-exported from renderer.scene.sections, where they are defined
            "FRAME_STYLE_KEYS", "MeshSection", "MaterialSection", "LightSection", "CameraSection", "StyleSection",
            "GoochSection", "PartSection", "OutputSection"]
 
@@ -272,7 +272,7 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
     )
     if output.samples not in SAMPLES:
         _fail("[output].samples", output.samples, "is not a sample count", ", ".join(map(str, SAMPLES)))
-    parts = parse_parts(data["parts"], data, base, resolved) if "parts" in data else ()
+    parts = parse_parts(data["parts"], data, base, resolved, validate=parse_scene) if "parts" in data else ()
     return Scene(mesh=mesh, material=material, light=light, camera=camera, style=style, output=output,
                  gooch=gooch, parts=parts, base_dir=str(base))
 

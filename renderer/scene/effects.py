@@ -1,6 +1,6 @@
 """What a scene costs: :func:`effects` maps a :class:`~renderer.scene.Scene` to the features to build.
 
-The names are :data:`renderer.shaderlib.FEATURES`: shader defines (one per
+The names are :data:`renderer.gpu.shaderlib.FEATURES`: shader defines (one per
 effect, so a scene pays only for its effects) and state-only features
 (``MSAA``, ``MIPMAP``, ``ANISOTROPY``) the pipeline reads.
 """
@@ -10,7 +10,7 @@ __all__ = ["effects"]
 
 
 def effects(scene) -> frozenset:
-    """The feature names a scene needs (see :data:`renderer.shaderlib.FEATURES`).
+    """The feature names a scene needs (see :data:`renderer.gpu.shaderlib.FEATURES`).
 
     Only these are composed, compiled, uploaded and generated: e.g. no
     ``HIGHLIGHTS`` means no specular code and no specular ramp.

@@ -1,4 +1,4 @@
-"""``python -m renderer.demo --out out``: the teapot in every mode, plus the atlases and ramps it used.
+"""``python -m renderer.cli.demo --out out``: the teapot in every mode, plus the atlases and ramps it used.
 
 This is what ``make demo`` runs. It prints each file it writes.
 """
@@ -40,8 +40,8 @@ def main(argv=None) -> int:
     from hatchgen.io.png_json import write_atlas
     from hatchgen.io.ramp_files import write_ramp
     from hatchgen.presets import load_atlas
-    from renderer.cli.render import write_png
-    from renderer.pipeline import Renderer
+    from renderer.cli.helpers import write_png
+    from renderer.gpu.pipeline import Renderer
     from renderer.scene import load_scene
 
     try:

@@ -6,7 +6,7 @@ control can be tested without a window. Controls follow the seed:
 
 - left drag orbits the camera in θ/φ, right drag moves r, middle drag orbits
   the light, the wheel zooms (r); θ is clamped to [0.01, π − 0.01], φ wrapped
-  to [0, 2π) and r clamped by :func:`renderer.camera.clamp_orbit` (and to the scene's 1e6);
+  to [0, 2π) and r clamped by :func:`renderer.scene.camera.clamp_orbit` (and to the scene's 1e6);
 - keys ``b t p o i u w f`` pick a style (:data:`STYLE_KEYS`), ``m`` toggles
   seed/array pen-and-ink, ``l`` vertex/fragment lighting; ``s``, ``h`` and
   ``Esc`` are commands for the window (:data:`COMMAND_KEYS`).
@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from renderer.camera import clamp_orbit
+from renderer.scene.camera import clamp_orbit
 from renderer.scene import Scene
 
 __all__ = ["ViewerState", "STYLE_KEYS", "TOGGLE_KEYS", "COMMAND_KEYS", "CONTROLS", "ORBIT_PER_PIXEL",

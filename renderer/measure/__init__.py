@@ -1,0 +1,3 @@
+"""Measurements of rendered frames: tone curves (:mod:`.tonecurve`), atlas comparisons (:mod:`.compare`),
+contact sheets (:mod:`.contact`), the float64 shading reference (:mod:`.reference`) and turntables with
+their flicker figure (:mod:`.turntable`)."""
