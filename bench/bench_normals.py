@@ -1,6 +1,6 @@
 """One-off cost of the crease-aware normals (issue 18) against triangle count, up to 1M triangles.
 
-The same section as the full ``hatchrender bench`` run (``renderer.bench_costs.normal_split_scaling``),
+The same section as the full ``hatchrender bench`` run (``renderer.bench.costs.normal_split_scaling``),
 run on its own: UV spheres of 1k to 1M triangles, indexed (``shared``) and as triangle soup (``soup``, STL);
 medians of ``--repeats`` runs in ms of ``crease_normals`` alone, ``build_mesh`` without normals (cleanup, split,
 box uv) and with the normals given, and ``default_view``. Writes ``bench/results/normal_split_<date>.md``
@@ -25,8 +25,8 @@ def main(argv=None) -> int:
     parser.add_argument("--out", default="bench/results")
     args = parser.parse_args(argv)
 
-    from renderer.bench_costs import normal_split_scaling
-    from renderer.context import create_context
+    from renderer.bench.costs import normal_split_scaling
+    from renderer.gpu.context import create_context
 
     ctx = create_context()
     info = machine_info(gl_renderer=ctx.info["GL_RENDERER"])

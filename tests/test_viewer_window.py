@@ -298,6 +298,12 @@ def test_a_state_that_cannot_draw_goes_back_to_the_last_good_one():
         def __init__(self):
             self.drawn = []
 
+        def mesh(self, scene):
+            return None
+
+        def framed(self, scene, mesh):
+            return scene, []
+
         def draw(self, scene):
             if scene.style.mode == "seed":
                 raise InputError("[style].mode: 'seed' needs a 5-tone atlas")

@@ -103,7 +103,7 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
         if "normals" in result:
             nr = [{**r, **machine} for r in result["normals"]]
             paths.append(write_csv(out_dir / f"{name}_normals.csv", nr, columns=["section", *NORMAL_COLUMNS, *machine]))
-            md += ["", "## One-off cost of the crease-aware normals (CPU, UV spheres; renderer.bench_costs)", "",
+            md += ["", "## One-off cost of the crease-aware normals (CPU, UV spheres; renderer.bench.costs)", "",
                    _table(result["normals"], NORMAL_COLUMNS)]
         md += ["", "## Effect cost (teapot penink 1024², msaa4; one effect off at a time)", "",
                _table(result["effects"], ["config", "effects", "ms", "vs_all_on", "readback_ms", "gpu_ms"])]

@@ -100,7 +100,7 @@ def default_view(positions, faces, *, theta, phi, fraction=VISIBLE_FRACTION):
     >>> default_view(p, np.array([[0, 1, 2], [0, 2, 3]]), theta=1.5, phi=1.5) is None
     True
     """
-    from renderer.camera import THETA_MAX, THETA_MIN, orbit_position
+    from renderer.scene.camera import THETA_MAX, THETA_MIN, orbit_position
 
     eye = orbit_position(theta, phi, 1.0)
     seen = float(projected_fraction(positions, faces, eye)[0])

@@ -102,6 +102,15 @@ def _face_pairs(key):
     return np.r_[star, previous[chain]], np.r_[later, later[chain]]
 
 
+def _unit_rows(v, fallback):
+    """Rows of ``v`` scaled to unit length; rows with squared length <= 1e-24 (or non-finite) -> ``fallback``."""
+    length2 = np.einsum("ij,ij->i", v, v)
+    ok = np.isfinite(length2) & (length2 > 1e-24)
+    out = np.broadcast_to(fallback, v.shape).copy()
+    out[ok] = v[ok] / np.sqrt(length2[ok])[:, None]
+    return out
+
+
 def _components(n, a, b):
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
@@ -156,12 +165,11 @@ def crease_normals(positions, faces, *, crease_angle=CREASE_ANGLE, keep=None, we
     >>> len(crease_normals(p, f, crease_angle=120.0)[0])
     6
     """
-    from renderer.meshes.mesh import face_normals, safe_normalize
-
     positions = np.asarray(positions, np.float64)
     faces = np.asarray(faces, np.int64)
     n_faces = len(faces)
-    unit = safe_normalize(face_normals(positions, faces), np.zeros(3))
+    a, b, c = (positions[faces[:, k]] for k in range(3))
+    unit = _unit_rows(np.cross(b - a, c - a), np.zeros(3))
     key, face, forward, corner_lo, corner_hi = _edge_incidences(weld_ids(positions, weld=weld)[faces])
     a, b = _face_pairs(key)
     consistent = forward[a] != forward[b]
@@ -179,7 +187,7 @@ def crease_normals(positions, faces, *, crease_angle=CREASE_ANGLE, keep=None, we
                           for k in range(3)], axis=1)
     fallback = np.zeros((n_groups, 3))
     fallback[labels] = corner_sign[:, None] * unit[corner_face]   # a group whose sum cancels: one of its faces
-    group_unit = safe_normalize(group_sum, safe_normalize(fallback, np.array([0.0, 1.0, 0.0])))
+    group_unit = _unit_rows(group_sum, _unit_rows(fallback, np.array([0.0, 1.0, 0.0])))
     vertex = faces.reshape(-1)
     group = labels * 2 + (corner_sign < 0)
     if keep is not None:

@@ -182,6 +182,12 @@ class Viewer:
         generated = len(presets.GENERATED)
         start = time.perf_counter()
         try:
+            if self.state.scene.camera.auto:   # keep the turned default view, so a drag starts from what is shown
+                import dataclasses
+
+                framed = self.renderer.framed(self.state.scene, self.renderer.mesh(self.state.scene))[0]
+                if framed is not self.state.scene:
+                    self.state = dataclasses.replace(self.state, scene=framed)
             fbo = self.renderer.draw(self.state.scene)
         except InputError as exc:
             self._message(f"hatchrender view: {exc} (back to the last state that drew)")
