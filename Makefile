@@ -24,7 +24,7 @@ install: $(VENV)/.installed
 install-test: $(VENV)/.installed-test
 
 demo: sysdeps install
-	$(BIN)/python -m renderer.demo --out $(OUT)
+	$(BIN)/python -m renderer.cli.demo --out $(OUT)
 
 # chromium + blender (apt-get as root) and the engine tests' npm packages from the committed lock file
 engines:

@@ -16,8 +16,8 @@ from PIL import Image
 import engine_harness as eh
 from hatchgen.export import export_files, write_export
 from hatchgen.presets import load_atlas
-from renderer import tonecurve as tc
-from renderer.compare import tone_scene
+from renderer.measure import tonecurve as tc
+from renderer.measure.compare import tone_scene
 
 SIZE = 256
 LODS = (1, 2)
@@ -74,7 +74,7 @@ def renders(tmp_path_factory):
     assert "Error" not in done.stderr.replace("EGL Error", "").replace("egl error", ""), done.stderr[-3000:]
     images = {name: np.asarray(Image.open(job["out"]).convert("RGBA")) for name, job in jobs.items()}
     if shots:
-        from renderer.cli.render import write_png
+        from renderer.cli.helpers import write_png
 
         rgba = images.pop("readme").astype(np.float64) / 255.0
         white = rgba[..., :3] * rgba[..., 3:] + (1.0 - rgba[..., 3:])

@@ -18,8 +18,8 @@ import engine_harness as eh
 from hatchgen.export import export_files, write_export
 from hatchgen.mips import box_chain
 from hatchgen.presets import load_atlas
-from renderer import tonecurve as tc
-from renderer.compare import measure_tone, tone_scene
+from renderer.measure import tonecurve as tc
+from renderer.measure.compare import measure_tone, tone_scene
 
 SIZE = 256                      # sphere renders at 256²
 RED = "ff0000"                  # background: never a gray, so it masks the object exactly
@@ -51,7 +51,7 @@ def pages(tmp_path_factory):
         results = eh.capture(url, list(queries.values()), out)
     captured = dict(zip(queries, results))
     if shots:
-        from renderer.cli.render import write_png
+        from renderer.cli.helpers import write_png
 
         readme = captured.pop("readme")
         assert readme["problems"] == [], readme["problems"]

@@ -15,7 +15,7 @@ def scene_stage_source(scene, stage: str, *, part: str | None = None) -> str:
 
     The same composition the renderer compiles: :func:`renderer.gpu.programs.scene_program_features`
     (the scene's effects plus the atlas's tone count in array mode) and
-    :func:`renderer.shaderlib.compose`. With ``part`` it is the program of that mesh part.
+    :func:`renderer.gpu.shaderlib.compose`. With ``part`` it is the program of that mesh part.
 
     Examples
     --------

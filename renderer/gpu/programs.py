@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from renderer.shaderlib import SHADER_FEATURES, compose
+from renderer.gpu.shaderlib import SHADER_FEATURES, compose
 
 __all__ = ["scene_program_features", "program_sources", "build_program", "mesh_buffers", "build_vao", "set_uniform"]
 
@@ -28,7 +28,7 @@ def scene_program_features(scene, fragment: str, *, tones) -> tuple:
     (True, {'TONE_COUNT': '5.0', 'TONE_LAYERS': '2.0'})
     """
     from renderer.gpu.textures import packed_layer_count
-    from renderer.scene_effects import effects
+    from renderer.scene.effects import effects
 
     features = set(effects(scene))
     values = {}
