@@ -64,7 +64,8 @@ def renders(tmp_path_factory):
     }
     shots = os.environ.get("HATCHGEN_README_SHOTS") == "1"
     if shots:
-        jobs["readme"] = {**jobs["teapot"], "size": 512, "samples": 16, "filter_size": 1.5}
+        jobs["readme"] = {**jobs["teapot"], "size": 512, "samples": 16, "filter_size": 1.5,
+                          "camera": {"theta": 1.25, "phi": 0.75, "r": 2.7, "fov": 40.0}}
     for name, job in jobs.items():
         job["out"] = str(out / f"{name}.png")
     (out / "jobs.json").write_text(__import__("json").dumps({"jobs": list(jobs.values())}))

@@ -46,7 +46,7 @@ def pages(tmp_path_factory):
     }
     shots = os.environ.get("HATCHGEN_README_SHOTS") == "1"   # make readme-shots: the README's picture
     if shots:
-        queries["readme"] = "size=512"
+        queries["readme"] = "size=512&theta=1.25&phi=0.75&r=2.7"
     with eh.serve(out) as url:
         results = eh.capture(url, list(queries.values()), out)
     captured = dict(zip(queries, results))
