@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from hatchgen.errors import InputError
-from renderer import stroke_metrics as sm
-from renderer import tonecurve as tc
+from renderer.measure import stroke_metrics as sm
+from renderer.measure import tonecurve as tc
 from renderer.meshes import load_mesh, sphere
 from renderer.meshes.shapes import blob, sphere_with_uv, torus_knot
 from renderer.scene import effects, parse_scene
@@ -86,7 +86,7 @@ def test_seam_metric_sees_a_box_projection_seam(gl_ctx):
 @pytest.mark.parametrize("name", ["sphere uv x0.05", "sphere uv x20", "sphere stretched uv", "sphere atlas uv",
                                   "blob", "torus knot"])
 def test_tone_curves_stay_monotone_on_every_mesh(renderer, gl_ctx, meshes, name):
-    from renderer.compare import tone_scene
+    from renderer.measure.compare import tone_scene
 
     from hatchgen.presets import load_atlas
 

@@ -10,6 +10,7 @@ __all__ = ["bench", "run_bench", "write_results"]
 
 SWEEP_COLUMNS = ["config", "error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
 TIME_COLUMNS = ["config", "ms", "readback_ms", "total_ms", "fps", "gpu_ms"]
+NORMAL_COLUMNS = ["x", "config", "ms", "build_ms", "with_normals_ms", "view_ms"]
 
 
 def _table(rows, columns) -> str:
@@ -27,9 +28,9 @@ def _log(message: str) -> None:
 def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, frames=None, log=_log) -> dict:
     """Run the sweep, the done-when figures and (full run) scaling and effect cost; return rows and notes."""
     from hatchgen.benchkit import growth_exponent, machine_info
-    from renderer import bench as rb
-    from renderer import bench_costs as rc
-    from renderer.pipeline import Renderer
+    from renderer.bench import sweep as rb
+    from renderer.bench import costs as rc
+    from renderer.gpu.pipeline import Renderer
 
     renderer = Renderer()
     try:
@@ -52,6 +53,8 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
                     "pixels (all)": growth_exponent([r["x"] for r in pix], [r["ms"] for r in pix]),
                     "pixels (>= 1024²)": growth_exponent([r["x"] for r in pix if r["x"] >= 2**20],
                                                          [r["ms"] for r in pix if r["x"] >= 2**20])}
+            log("scaling: normal split")
+            out["normals"] = rc.normal_split_scaling()
             log("effect cost")
             out.update(scaling=tri + pix, exponents=exps,
                        effects=rc.effect_cost(renderer, rb.base_scene(size=1024, samples=4), frames=frames))
@@ -63,7 +66,7 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
 def write_results(result: dict, out_dir, *, name: str) -> list:
     """DIR/<name>.csv, .md, .png (+ _headline.csv, and in a full run _scaling.csv, _effects.csv)."""
     from hatchgen.benchkit import machine_header, markdown_table, plot_pareto, write_csv, write_text
-    from renderer import bench as rb
+    from renderer.bench import sweep as rb
 
     out_dir, info = Path(out_dir), result["info"]
     machine = {c: info[c] for c in ("renderer", "cpu", "gpu", "date")}
@@ -97,6 +100,11 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
                _table(result["scaling"], ["section", "x", "ms", "readback_ms", "gpu_ms"]), "",
                "Measured growth exponents (least-squares slope of log ms against log x):", ""]
         md += [f"- {k}: {v:.2f}" for k, v in result["exponents"].items()]
+        if "normals" in result:
+            nr = [{**r, **machine} for r in result["normals"]]
+            paths.append(write_csv(out_dir / f"{name}_normals.csv", nr, columns=["section", *NORMAL_COLUMNS, *machine]))
+            md += ["", "## One-off cost of the crease-aware normals (CPU, UV spheres; renderer.bench.costs)", "",
+                   _table(result["normals"], NORMAL_COLUMNS)]
         md += ["", "## Effect cost (teapot penink 1024², msaa4; one effect off at a time)", "",
                _table(result["effects"], ["config", "effects", "ms", "vs_all_on", "readback_ms", "gpu_ms"])]
     paths.append(write_text(out_dir / f"{name}.md", "\n".join(md) + "\n"))
@@ -115,7 +123,7 @@ Examples:
 \b
 Writes DIR/render_bench.csv, .md, .png, _headline.csv (+ _scaling.csv, _effects.csv in
 a full run; render_bench_quick.* with --quick) and prints the Markdown table.
-Definitions of error, flicker and time: python -m pydoc renderer.bench""")
+Definitions of error, flicker and time: python -m pydoc renderer.bench.sweep""")
 @click.option("--quick", is_flag=True, help="256² sweep and done-when figures only (full adds sizes to 2048², scaling, effects).")
 @click.option("--out", "out_dir", default="bench/results", show_default=True, type=click.Path(file_okay=False),
               help="Output directory.")
@@ -128,7 +136,7 @@ def bench(quick, out_dir, name, headline_size, no_peer, frames):
     measure error against a supersampled ground truth, turntable flicker and frame time
     of each configuration in one run; mark the Pareto front."""
     from hatchgen.benchkit import markdown_table
-    from renderer.cli.render import parse_size
+    from renderer.cli.helpers import parse_size
 
     size = tuple(parse_size(headline_size))
     Path(out_dir).mkdir(parents=True, exist_ok=True)
