@@ -2,7 +2,7 @@
 
 Inputs are a rendered frame's brightness (H, W) in [0, 1], the object mask and,
 where named, G-buffer planes (``lighting``, ``normal``, ``position``) of the
-same view (:meth:`renderer.pipeline.Renderer.gbuffer`).
+same view (:meth:`renderer.gpu.pipeline.Renderer.gbuffer`).
 
 Definitions
 -----------

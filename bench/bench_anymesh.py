@@ -1,0 +1,125 @@
+"""Issue 16 figures: stroke scale, stroke-orientation seams, tone curves and turntable flicker per mesh and mapping.
+
+Meshes (renderer.meshes.shapes): the reference sphere, the sphere with uv x 0.05 / x 20 / stretched /
+a colour-texture-style atlas, the displaced blob and the torus knot (no uv), and the uv-mapped teapot.
+Mappings: the default (object space), ``direction = "surface"``, and ``mapping = "uv"`` (the mesh's
+uv; the box projection for meshes without uv). Default settings at ``--size`` (768²) for scale and
+seams (renderer.measure.stroke_metrics); the tone-curve scene (renderer.measure.compare.tone_scene,
+512²) for the tone curves; 24-frame turntables at 512² for the flicker
+(renderer.measure.turntable.flicker). Writes ``bench/results/anymesh_<date>.md`` and ``.csv``
+with the date, the GL_RENDERER string and the CPU name.
+
+    python bench/bench_anymesh.py [--size 768] [--no-flicker] [--out bench/results]
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import io
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_shaders import cpu_name  # noqa: E402
+
+MAPPINGS = {"object (default)": {}, "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
+
+
+def test_meshes() -> dict:
+    from renderer.meshes import load_mesh, sphere
+    from renderer.meshes.shapes import blob, sphere_with_uv, torus_knot
+
+    return {"reference sphere": sphere(96), "sphere uv x0.05": sphere_with_uv("small"),
+            "sphere uv x20": sphere_with_uv("large"), "sphere stretched uv": sphere_with_uv("stretched"),
+            "sphere atlas uv": sphere_with_uv("atlas"), "blob (no uv)": blob(6), "torus knot (no uv)": torus_knot(),
+            "teapot": load_mesh("teapot", tessellation=12)}
+
+
+def measure(renderer, mesh, style: dict, *, size: int, flicker_frames: int) -> dict:
+    from hatchgen.presets import load_atlas
+    from renderer.measure import stroke_metrics as sm
+    from renderer.measure import tonecurve as tc
+    from renderer.measure.compare import tone_scene
+    from renderer.measure.turntable import flicker, render_turntable
+    from renderer.scene import parse_scene
+
+    s = parse_scene({"output": {"size": [size, size]}, "style": style})
+    image, g = tc.brightness(renderer.render(s, mesh=mesh)), renderer.gbuffer(s, mesh=mesh)
+    scale = sm.stroke_scale(image, g["mask"], g["lighting"])
+    seam = sm.seam_share(image, g["mask"], lighting=g["lighting"], normal=g["normal"], position=g["position"],
+                         eye=g["eye"])
+    ts = tone_scene(overrides={f"style.{k}": v for k, v in style.items()})
+    st = ts.style
+    atlas = load_atlas(st.atlas, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed)
+    gt = renderer.gbuffer(ts, mesh=mesh)
+    window = tc.stroke_window(atlas.levels[0], atlas.darkness()[:, 0], gt["uv"], gt["mask"])
+    curve = tc.tone_curve(gt["lighting"], tc.brightness(renderer.render(ts, mesh=mesh)), gt["mask"], window=window)
+    row = {"width_px": scale["width"], "period_px": scale["period"], "seam_share": seam["seam_share"],
+           "spearman": curve["spearman"], "reversal": curve["reversal"], "flicker": float("nan")}
+    if flicker_frames:
+        turn = parse_scene({"output": {"size": [512, 512]}, "style": style})
+        row["flicker"] = flicker(render_turntable(renderer, turn, frames=flicker_frames, mesh=mesh))
+    return row
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--size", type=int, default=768)
+    ap.add_argument("--flicker-frames", type=int, default=24)
+    ap.add_argument("--out", default="bench/results")
+    args = ap.parse_args(argv)
+    from renderer.gpu.pipeline import Renderer
+
+    renderer = Renderer()
+    gl = renderer.ctx.info["GL_RENDERER"]
+    rows = []
+    meshes = test_meshes()
+    for name, mesh in meshes.items():
+        for mapping, style in MAPPINGS.items():
+            if mapping == "surface" and name.startswith("sphere "):
+                continue   # the sphere variants differ only in uv: surface equals the reference sphere's
+            flick = args.flicker_frames if name in ("blob (no uv)", "torus knot (no uv)", "teapot") else 0
+            row = {"mesh": name, "mapping": mapping, **measure(renderer, mesh, style, size=args.size,
+                                                               flicker_frames=flick)}
+            rows.append(row)
+            print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
+                  file=sys.stderr, flush=True)
+    renderer.release()
+    ref = {r["mapping"]: r for r in rows if r["mesh"] == "reference sphere"}
+    for r in rows:
+        base = ref.get(r["mapping"], ref["object (default)"])
+        r["width_vs_ref"] = r["width_px"] / base["width_px"]
+        r["period_vs_ref"] = r["period_px"] / base["period_px"]
+    date = dt.date.today().isoformat()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    from hatchgen.io.atomic import atomic_write_bytes
+
+    buf = io.StringIO()
+    fields = ["date", "renderer", "cpu", *rows[0].keys()]
+    writer = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({"date": date, "renderer": gl, "cpu": cpu_name(),
+                         **{k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()}})
+    atomic_write_bytes(out / f"anymesh_{date}.csv", buf.getvalue().encode())
+    lines = [f"# Issue 16: stroke scale, seams, tone and flicker per mesh and mapping, {date}", "",
+             f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
+             f"- scale and seams: default settings at {args.size}² (renderer.measure.stroke_metrics); tone: the "
+             "tone-curve scene at 512²; flicker: 24-frame turntable at 512²; ratios against the reference "
+             "sphere in the same mapping", "",
+             "| mesh | mapping | stroke width px | × ref | ink-run period px | × ref | seam share % | Spearman "
+             "| largest reversal | flicker |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        flick = "" if r["flicker"] != r["flicker"] else f"{r['flicker']:.4f}"
+        lines.append(f"| {r['mesh']} | {r['mapping']} | {r['width_px']:.2f} | {r['width_vs_ref']:.2f} | "
+                     f"{r['period_px']:.2f} | {r['period_vs_ref']:.2f} | {100 * r['seam_share']:.2f} | "
+                     f"{r['spearman']:.4f} | {r['reversal']:.4f} | {flick} |")
+    atomic_write_bytes(out / f"anymesh_{date}.md", ("\n".join(lines) + "\n").encode())
+    print(f"wrote {out / f'anymesh_{date}.md'} and .csv")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
