@@ -7,8 +7,8 @@ Measured in one run on one machine:
 - the exported three.js demo (teapot, hatching material with highlights and silhouettes) in headless
   Chromium (SwiftShader WebGL 2) at 1024², frame times measured in the page (render + a 1-pixel readPixels
   that waits for the frame), with and without antialiasing; against hatchrender drawing the same scene
-  (the default teapot, array mode, 1024², MSAA 4 and 0) on this machine's GL (``Renderer.render``, which
-  includes reading the whole frame back);
+  (the default teapot, array mode, 1024², MSAA 4 and 0) on this machine's GL (``Renderer.draw`` and
+  ``ctx.finish()``: the frame and the wait for it, no readback, as in the page);
 - the lit sphere's tone curve in three.js against hatchrender's array mode (the test's figures).
 
 Writes ``bench/results/engines_<date>.md`` and ``.csv`` with the date, both renderer strings and the CPU.
@@ -88,9 +88,10 @@ def hatchrender_times(frames: int) -> tuple:
             for _ in range(2):
                 renderer.render(scene)
             times = []
-            for _ in range(frames):
+            for _ in range(frames):   # like the page: the frame, then wait for it (no full readback)
                 start = time.perf_counter()
-                renderer.render(scene)
+                renderer.draw(scene)
+                renderer.ctx.finish()
                 times.append((time.perf_counter() - start) * 1e3)
             rows.append((samples, times))
         gl = renderer.ctx.info["GL_RENDERER"]
@@ -134,7 +135,7 @@ def main(argv=None) -> int:
         rows.append({"section": "frame 1024²", "config": f"three.js demo, antialias {'on' if samples else 'off'}",
                      "ms": three_ms[name], "runs": args.frames, "note": "render + 1-px readPixels, in the page"})
         rows.append({"section": "frame 1024²", "config": f"hatchrender, MSAA {samples}", "ms": statistics.median(times),
-                     "runs": args.frames, "note": "Renderer.render incl. full readback"})
+                     "runs": args.frames, "note": "Renderer.draw + ctx.finish (no readback)"})
         rows.append({"section": "frame 1024²", "config": f"ratio three.js / hatchrender ({'AA' if samples else 'no AA'})",
                      "ms": three_ms[name] / statistics.median(times), "runs": args.frames, "note": "ratio, not ms"})
     info = machine_info(gl_renderer=gl)
