@@ -36,6 +36,8 @@ def pages(tmp_path_factory):
     eh.link_node_modules(out)
     scene = tone_scene(overrides={"output.size": [SIZE, SIZE], "output.samples": 0})
     view = eh.camera_query(scene, size=SIZE)
+    light = "light=" + ",".join(repr(float(v)) for v in scene.light.directional)
+    far = "light=" + ",".join(repr(float(v) * 1000.0) for v in scene.light.directional)   # ~ directional
     sphere = f"mesh=sphere&{view}&antialias=0&highlights=0&silhouettes=0&background={RED}"
     queries = {
         "hatching": sphere,
@@ -43,6 +45,10 @@ def pages(tmp_path_factory):
         **{f"lod{k}_tone{t}": f"mesh=plane&size={SIZE}&antialias=0&lod={k}&tone={t}" for k, t in LOD_PAGES},
         **{f"toon{n}": f"mesh=sphere&{view}&antialias=0&material=toon&bands={n}&background={RED}" for n in BANDS},
         "teapot": f"size={SIZE}",
+        # the same sphere lit by a far point light, a spot light and an added ambient light
+        **{f"lighting_{kind}": f"mesh=sphere&{view.replace(light, far)}&antialias=0&material=lighting&lighttype={kind}"
+                               f"&background={RED}" for kind in ("point", "spot")},
+        "lighting_ambient": sphere + "&material=lighting&ambient=0.25",
     }
     shots = os.environ.get("HATCHGEN_README_SHOTS") == "1"   # make readme-shots: the README's picture
     if shots:
@@ -83,6 +89,16 @@ def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):
     worst = max(abs(a - b) for a, b in both)
     assert worst <= 0.05, f"three.js differs from hatchrender's array mode by {worst:.3f} in a lighting bin"
     assert three["tonal_range"] > 0.5
+
+
+def test_point_spot_and_ambient_lights_drive_the_tone(pages):
+    directional = pages["pages"]["lighting"]["image"][..., 0].astype(np.float64) / 255.0
+    mask = ~np.all(pages["pages"]["lighting"]["image"] == (255, 0, 0), axis=-1)
+    for kind in ("point", "spot"):
+        lit = pages["pages"][f"lighting_{kind}"]["image"][..., 0].astype(np.float64) / 255.0
+        assert np.abs(lit - directional)[mask].max() <= 2.5 / 255, kind   # a light 1000x farther ~ a sun
+    ambient = pages["pages"]["lighting_ambient"]["image"][..., 0].astype(np.float64) / 255.0
+    assert np.abs(ambient - np.minimum(directional + 0.25, 1.0))[mask].max() <= 1.5 / 255
 
 
 @pytest.mark.parametrize("level, tone", LOD_PAGES)
