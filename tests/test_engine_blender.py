@@ -98,9 +98,14 @@ def _window(renders, renderer):
 
 
 def test_exported_script_renders_the_sphere_with_a_monotone_tone_curve(renders, renderer):
-    stats = _curve(renders, "hatching", _window(renders, renderer))
+    from renderer.measure.compare import measure_tone
+
+    ours = measure_tone(renderer, renders["scene"], renders["atlas"], window="auto")
+    stats = _curve(renders, "hatching", ours["window"])
     assert stats["spearman"] >= 0.99, stats["spearman"]
-    assert stats["tonal_range"] > 0.4, stats["tonal_range"]
+    assert stats["reversal"] <= 0.03 and stats["tonal_range"] > 0.5, (stats["reversal"], stats["tonal_range"])
+    both = [abs(a - b) for a, b in zip(stats["curve"], ours["curve"]) if np.isfinite(a) and np.isfinite(b)]
+    assert len(both) >= 24 and max(both) <= 0.05, max(both)   # EEVEE tone against hatchrender's array mode
 
 
 @pytest.mark.parametrize("level", LODS)

@@ -112,7 +112,7 @@ def test_far_view_samples_hatchgens_own_level(pages, level, tone):
     stroke_vs_box = np.abs(own - box).mean() / 255.0
     to_box = np.abs(image - box).mean() / 255.0
     assert stroke_vs_box > 0.02, "this level does not tell stroke mips from box mips"
-    assert to_own <= 0.1 * stroke_vs_box and to_own < 0.005, (to_own, stroke_vs_box)
+    assert to_own <= 0.001, (to_own, stroke_vs_box)   # 0 here: the texels of level k, exactly
     assert to_box > 0.9 * stroke_vs_box
 
 

@@ -10,7 +10,8 @@
 // every level as given, the driver builds none. (A DataArrayTexture would upload level 0 only.)
 //
 // The tone follows three.js's own scene lights (ShaderMaterial with lights: true): directional,
-// point, spot and sun lights, plus ambient light, as
+// point and spot lights (and three.js's internal sun lights), plus ambient light (hemisphere lights and
+// light probes are not read), as
 //   lighting = clamp(sum over lights of max(N.L, 0) * mean(light colour) + mean(ambient), 0, 1)
 // which is hatchrender's pen-and-ink tone driver; tone position = (1 - lighting) * (T - 1),
 // the two neighbouring tones blended by its fraction, lowered to paper in highlights, and
