@@ -9,11 +9,13 @@ Measured in one run on one machine:
   that waits for the frame), with and without antialiasing; against hatchrender drawing the same scene
   (the default teapot, array mode, 1024², MSAA 4 and 0) on this machine's GL (``Renderer.draw`` and
   ``ctx.finish()``: the frame and the wait for it, no readback, as in the page);
+- the three.js material's one fetch per fragment (a branch picks the packed layer) against fetching every
+  packed layer and selecting without a branch (``fetch: 'all'``), same page otherwise;
 - the lit sphere's tone curve in three.js against hatchrender's array mode (the test's figures).
 
 Writes ``bench/results/engines_<date>.md`` and ``.csv`` with the date, both renderer strings and the CPU.
 
-    python bench/bench_engines.py [--repeats 5] [--frames 15] [--out bench/results]
+    python bench/bench_engines.py [--repeats 5] [--frames 15] [--rounds 3] [--out bench/results]
 """
 from __future__ import annotations
 
@@ -54,50 +56,73 @@ def export_times(repeats: int, work: Path) -> list:
     return rows
 
 
-def three_pages(frames: int, work: Path) -> tuple:
+FRAME_PAGES = {"aa": "size=1024", "noaa": "size=1024&antialias=0", "noaa_all": "size=1024&antialias=0&fetch=all"}
+
+
+def three_export(work: Path) -> Path:
     import engine_harness as eh
     from hatchgen.export import export_files, write_export
     from hatchgen.presets import load_atlas
-    from renderer.measure.compare import tone_scene
 
     out = work / "three"
     write_export(out, export_files(load_atlas("crosshatch", size=512), engine="three"), last="crosshatch.hatching.json")
     eh.link_node_modules(out)
-    scene = tone_scene(overrides={"output.size": [256, 256], "output.samples": 0})
-    sphere = f"mesh=sphere&{eh.camera_query(scene, size=256)}&antialias=0&highlights=0&silhouettes=0&background=ff0000"
-    pages = {"teapot_aa": "size=1024", "teapot_noaa": "size=1024&antialias=0", "hatching": sphere,
-             "lighting": sphere + "&material=lighting"}
+    return out
+
+
+def three_capture(out: Path, pages: dict, frames: int) -> dict:
+    import engine_harness as eh
+
     with eh.serve(out) as url:
-        results = eh.capture(url, list(pages.values()), out, frames=frames)
-    results = dict(zip(pages, results))
+        results = dict(zip(pages, eh.capture(url, list(pages.values()), out, frames=frames)))
     for name, r in results.items():
         if r["problems"]:
             raise SystemExit(f"three.js page {name} reported: {r['problems']}")
-    return results, scene
+    return results
 
 
-def hatchrender_times(frames: int) -> tuple:
-    from renderer.gpu.pipeline import Renderer
+def tone_pages(out: Path) -> tuple:
+    import engine_harness as eh
+    from renderer.measure.compare import tone_scene
+
+    scene = tone_scene(overrides={"output.size": [256, 256], "output.samples": 0})
+    sphere = f"mesh=sphere&{eh.camera_query(scene, size=256)}&antialias=0&highlights=0&silhouettes=0&background=ff0000"
+    return three_capture(out, {"hatching": sphere, "lighting": sphere + "&material=lighting"}, 0), scene
+
+
+def hatchrender_times(renderer, frames: int) -> dict:
     from renderer.scene import load_scene
 
+    out = {}
+    for samples, name in ((4, "aa"), (0, "noaa")):
+        scene = load_scene(None, overrides={"output.size": [1024, 1024], "output.samples": samples})
+        for _ in range(2):
+            renderer.draw(scene)
+        times = []
+        for _ in range(frames):   # like the page: the frame, then wait for it (no full readback)
+            start = time.perf_counter()
+            renderer.draw(scene)
+            renderer.ctx.finish()
+            times.append((time.perf_counter() - start) * 1e3)
+        out[name] = statistics.median(times)
+    return out
+
+
+def frame_rounds(out: Path, rounds: int, frames: int) -> tuple:
+    """``rounds`` alternations of the three.js pages and hatchrender: per round, per config, a median."""
+    from renderer.gpu.pipeline import Renderer
+
     renderer = Renderer()
-    rows = []
+    per_round = []
     try:
-        for samples in (4, 0):
-            scene = load_scene(None, overrides={"output.size": [1024, 1024], "output.samples": samples})
-            for _ in range(2):
-                renderer.render(scene)
-            times = []
-            for _ in range(frames):   # like the page: the frame, then wait for it (no full readback)
-                start = time.perf_counter()
-                renderer.draw(scene)
-                renderer.ctx.finish()
-                times.append((time.perf_counter() - start) * 1e3)
-            rows.append((samples, times))
+        for _ in range(rounds):
+            pages = three_capture(out, FRAME_PAGES, frames)
+            three = {name: statistics.median(r["frame_ms"]) for name, r in pages.items()}
+            per_round.append({"three": three, "ours": hatchrender_times(renderer, frames)})
         gl = renderer.ctx.info["GL_RENDERER"]
     finally:
         renderer.release()
-    return rows, gl
+    return per_round, gl, pages["aa"]
 
 
 def tone_figures(results: dict, scene) -> dict:
@@ -121,25 +146,33 @@ def tone_figures(results: dict, scene) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--frames", type=int, default=15)
+    parser.add_argument("--frames", type=int, default=15, help="frames per config per round (median)")
+    parser.add_argument("--rounds", type=int, default=3, help="alternations of three.js and hatchrender")
     parser.add_argument("--out", default="bench/results")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         rows = export_times(args.repeats, work)
-        results, scene = three_pages(args.frames, work)
-        ours, gl = hatchrender_times(args.frames)
+        out_dir = three_export(work)
+        per_round, gl, browser = frame_rounds(out_dir, args.rounds, args.frames)
+        results, scene = tone_pages(out_dir)
         figures = tone_figures(results, scene)
-    three_ms = {name: statistics.median(results[name]["frame_ms"]) for name in ("teapot_aa", "teapot_noaa")}
-    for (samples, times), name in zip(ours, ("teapot_aa", "teapot_noaa")):
-        rows.append({"section": "frame 1024²", "config": f"three.js demo, antialias {'on' if samples else 'off'}",
-                     "ms": three_ms[name], "runs": args.frames, "note": "render + 1-px readPixels, in the page"})
-        rows.append({"section": "frame 1024²", "config": f"hatchrender, MSAA {samples}", "ms": statistics.median(times),
-                     "runs": args.frames, "note": "Renderer.draw + ctx.finish (no readback)"})
-        rows.append({"section": "frame 1024²", "config": f"ratio three.js / hatchrender ({'AA' if samples else 'no AA'})",
-                     "ms": three_ms[name] / statistics.median(times), "runs": args.frames, "note": "ratio, not ms"})
+    med = statistics.median
+    for name, label in (("aa", "antialias on / MSAA 4"), ("noaa", "antialias off / MSAA 0")):
+        three = [r["three"][name] for r in per_round]
+        ours = [r["ours"][name] for r in per_round]
+        ratios = [t / o for t, o in zip(three, ours)]
+        rows.append({"section": "frame 1024²", "config": f"three.js demo, {label}", "ms": med(three), "runs": len(three),
+                     "note": "per round: " + " ".join(f"{v:.0f}" for v in three)})
+        rows.append({"section": "frame 1024²", "config": f"hatchrender, {label}", "ms": med(ours), "runs": len(ours),
+                     "note": "per round: " + " ".join(f"{v:.0f}" for v in ours)})
+        rows.append({"section": "frame 1024²", "config": f"ratio three.js / hatchrender, {label}", "ms": med(ratios),
+                     "runs": len(ratios), "note": "ratio, not ms; per round: " + " ".join(f"{v:.2f}" for v in ratios)})
+    fetch = [r["three"]["noaa_all"] / r["three"]["noaa"] for r in per_round]
+    rows.append({"section": "three.js fetches", "config": "every packed layer fetched, no branch (fetch: 'all') / one fetch",
+                 "ms": med(fetch), "runs": len(fetch), "note": "ratio, not ms; antialias off; per round: "
+                 + " ".join(f"{v:.2f}" for v in fetch)})
     info = machine_info(gl_renderer=gl)
-    browser = results["teapot_aa"]
     out = Path(args.out)
     stem = f"engines_{info['date']}"
     machine = {c: info[c] for c in ("renderer", "cpu", "date")}
@@ -148,7 +181,9 @@ def main(argv=None) -> int:
     t, o = figures["three"], figures["ours"]
     notes = [f"browser: {browser['browser']}; WebGL renderer: {browser['renderer']}",
              f"hatchrender GL renderer: {gl}",
-             "medians; the machine is shared with other processes, so compare ratios from this one run",
+             f"frame times: {args.rounds} rounds, each the three.js pages (a fresh browser) then hatchrender; per round the "
+             f"median of {args.frames} frames; the table gives the median over rounds (ratios per round, then their median)",
+             "the machine is shared with other processes, so compare ratios from this one run",
              f"tone curve (lit sphere, 256², crosshatch 512, window {o['window']} px, 32 bins): three.js Spearman "
              f"{t['spearman']:.4f}, largest reversal {t['reversal']:.4f}, range {t['tonal_range']:.3f}; hatchrender "
              f"Spearman {o['spearman']:.4f}, reversal {o['reversal']:.4f}; |three.js - hatchrender| per bin: max "

@@ -45,6 +45,7 @@ def pages(tmp_path_factory):
         **{f"lod{k}_tone{t}": f"mesh=plane&size={SIZE}&antialias=0&lod={k}&tone={t}" for k, t in LOD_PAGES},
         **{f"toon{n}": f"mesh=sphere&{view}&antialias=0&material=toon&bands={n}&background={RED}" for n in BANDS},
         "teapot": f"size={SIZE}",
+        "teapot_fetch_all": f"size={SIZE}&fetch=all",
         # the same sphere lit by a far point light, a spot light and an added ambient light
         **{f"lighting_{kind}": f"mesh=sphere&{view.replace(light, far)}&antialias=0&material=lighting&lighttype={kind}"
                                f"&background={RED}" for kind in ("point", "spot")},
@@ -89,6 +90,12 @@ def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):
     worst = max(abs(a - b) for a, b in both)
     assert worst <= 0.05, f"three.js differs from hatchrender's array mode by {worst:.3f} in a lighting bin"
     assert three["tonal_range"] > 0.5
+
+
+def test_one_fetch_per_fragment_draws_what_fetching_every_layer_draws(pages):
+    one, every = pages["pages"]["teapot"]["image"], pages["pages"]["teapot_fetch_all"]["image"]
+    assert (one < 128).mean() > 0.02   # ink on the teapot
+    assert np.array_equal(one, every)
 
 
 def test_point_spot_and_ambient_lights_drive_the_tone(pages):

@@ -99,9 +99,17 @@ void main() {
 }
 `;
 
-function layerFetch(layers) {
-	// one fetch per fragment: a branch picks the layer; textureGrad with derivatives taken outside it
+function layerFetch(layers, fetch) {
 	let code = 'vec4 atlasTexel(float layer, vec2 uv, vec2 ddx, vec2 ddy) {\n';
+	if (fetch === 'all') {
+		// every layer fetched, the right one selected without a branch (the alternative the benchmark measures)
+		code += '\tvec4 texel = vec4(0.0);\n';
+		for (let k = 0; k < layers; k++) {
+			code += `\ttexel += (abs(layer - ${k}.0) < 0.5 ? 1.0 : 0.0) * textureGrad(atlasLayer${k}, uv, ddx, ddy);\n`;
+		}
+		return code + '\treturn texel;\n}\n';
+	}
+	// one fetch per fragment: a branch picks the layer; textureGrad with derivatives taken outside it
 	for (let k = 0; k < layers - 1; k++) {
 		code += `\tif (layer < ${k}.5) return textureGrad(atlasLayer${k}, uv, ddx, ddy);\n`;
 	}
@@ -109,7 +117,7 @@ function layerFetch(layers) {
 	return code;
 }
 
-function fragmentShader(layers) {
+function fragmentShader(layers, fetch) {
 	let samplers = '';
 	for (let k = 0; k < layers; k++) samplers += `uniform sampler2D atlasLayer${k};\n`;
 	return /* glsl */`
@@ -125,7 +133,7 @@ varying vec3 vNormal;
 varying vec3 vViewPosition;
 varying vec2 vUv;
 
-${layerFetch(layers)}
+${layerFetch(layers, fetch)}
 float lightMean(vec3 color) { return dot(color, vec3(1.0 / 3.0)); }
 
 void addLight(IncidentLight light, vec3 N, vec3 V, inout float lighting, inout float spec) {
@@ -239,13 +247,16 @@ function float(value) {
  * @param {THREE.ColorRepresentation} [options.paper=0xffffff]
  * @param {number} [options.tone]              a fixed tone position 0..T-1 instead of the lighting
  * @param {string} [options.output='hatching'] 'lighting' draws the tone driver as gray (for measuring)
+ * @param {string} [options.fetch='one']     'one': one fetch per fragment (a branch picks the packed layer);
+ *                                            'all': fetch every layer and select (no branch; for comparison)
  */
 export function createHatchingMaterial({ atlas, uvScale = [1, 1], highlights = true, shininess = 32,
-	silhouettes = true, blend = true, ink = 0x000000, paper = 0xffffff, tone, output = 'hatching' } = {}) {
+	silhouettes = true, blend = true, ink = 0x000000, paper = 0xffffff, tone, output = 'hatching', fetch = 'one' } = {}) {
 	if (!atlas || !atlas.textures) throw new Error('createHatchingMaterial: pass {atlas} from loadHatchingAtlas');
 	if (output !== 'hatching' && output !== 'lighting') {
 		throw new Error(`createHatchingMaterial: output '${output}' (allowed: 'hatching', 'lighting')`);
 	}
+	if (fetch !== 'one' && fetch !== 'all') throw new Error(`createHatchingMaterial: fetch '${fetch}' (allowed: 'one', 'all')`);
 	const uniforms = THREE.UniformsUtils.merge([THREE.UniformsLib.lights, {
 		uvScale: { value: new THREE.Vector2(uvScale[0], uvScale[1]) },
 		ink: { value: displayColor(ink) },
@@ -264,6 +275,6 @@ export function createHatchingMaterial({ atlas, uvScale = [1, 1], highlights = t
 	if (output === 'lighting') defines.OUTPUT_LIGHTING = '';
 	return new THREE.ShaderMaterial({
 		name: `hatching/${atlas.name}`, uniforms, defines, lights: true,
-		vertexShader, fragmentShader: fragmentShader(atlas.layers),
+		vertexShader, fragmentShader: fragmentShader(atlas.layers, fetch),
 	});
 }
