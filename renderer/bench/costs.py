@@ -40,11 +40,12 @@ def triangle_scaling(renderer, scene, *, segments=(32, 56, 100, 178, 316, 562, 1
 def normal_split_scaling(*, segments=(32, 100, 316, 1000), repeats=3) -> list:
     """One-off CPU cost of the crease-aware normals against triangle count (UV spheres of ``segments``).
 
-    Per size, medians of ``repeats`` runs, in ms: ``ms`` = :func:`renderer.meshes.normals.crease_normals` alone;
-    ``build_ms`` = :func:`renderer.meshes.build_mesh` without normals (cleanup + split + box uv), against
-    ``with_normals_ms`` = the same with the normals given (what a file with normals costs); ``view_ms`` =
-    :func:`renderer.meshes.framing.default_view`. Config ``shared`` = indexed vertices, ``soup`` = every
-    triangle on its own vertices (STL).
+    Per size, medians of ``repeats`` runs, in ms: ``ms`` (wall) and ``cpu_ms`` (process CPU time, steadier
+    on a shared machine) of :func:`renderer.meshes.normals.crease_normals` alone; ``build_ms`` /
+    ``build_cpu_ms`` = :func:`renderer.meshes.build_mesh` without normals (cleanup + split + box uv), against
+    ``with_normals_ms`` / ``with_normals_cpu_ms`` = the same with the normals given (what a file with normals
+    costs); ``view_ms`` = :func:`renderer.meshes.framing.default_view`. Config ``shared`` = indexed vertices,
+    ``soup`` = every triangle on its own vertices (STL).
     """
     import statistics
 
@@ -52,14 +53,18 @@ def normal_split_scaling(*, segments=(32, 100, 316, 1000), repeats=3) -> list:
     from renderer.meshes.framing import default_view
     from renderer.meshes.normals import crease_normals
 
-    def median_ms(fn):
-        times = []
+    def medians(fn):
+        wall, cpu = [], []
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             fn()
-            times.append((time.perf_counter() - t0) * 1e3)
-        return statistics.median(times)
+            wall.append((time.perf_counter() - t0) * 1e3)
+            cpu.append((time.process_time() - c0) * 1e3)
+        return statistics.median(wall), statistics.median(cpu)
 
+    warm = _sphere(8)   # imports (scipy.sparse.csgraph) and first-call costs outside the timings
+    build_mesh(warm.positions, warm.faces)
+    default_view(warm.positions, warm.faces, theta=1.2, phi=0.0)
     rows = []
     for s in segments:
         sphere = _sphere(s)
@@ -68,11 +73,12 @@ def normal_split_scaling(*, segments=(32, 100, 316, 1000), repeats=3) -> list:
             n = sphere.normals
             if config == "soup":
                 p, n, f = p[f].reshape(-1, 3), n[f].reshape(-1, 3), np.arange(3 * len(f)).reshape(-1, 3)
-            rows.append({"section": "normal split", "x": int(len(f)), "config": config,
-                         "ms": median_ms(lambda: crease_normals(p, f)),
-                         "build_ms": median_ms(lambda: build_mesh(p, f)),
-                         "with_normals_ms": median_ms(lambda: build_mesh(p, f, normals=n)),
-                         "view_ms": median_ms(lambda: default_view(p, f, theta=1.2, phi=0.0))})
+            row = {"section": "normal split", "x": int(len(f)), "config": config}
+            row["ms"], row["cpu_ms"] = medians(lambda: crease_normals(p, f))
+            row["build_ms"], row["build_cpu_ms"] = medians(lambda: build_mesh(p, f))
+            row["with_normals_ms"], row["with_normals_cpu_ms"] = medians(lambda: build_mesh(p, f, normals=n))
+            row["view_ms"] = medians(lambda: default_view(p, f, theta=1.2, phi=0.0))[0]
+            rows.append(row)
     return rows
 
 

@@ -10,7 +10,8 @@ __all__ = ["bench", "run_bench", "write_results"]
 
 SWEEP_COLUMNS = ["config", "error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
 TIME_COLUMNS = ["config", "ms", "readback_ms", "total_ms", "fps", "gpu_ms"]
-NORMAL_COLUMNS = ["x", "config", "ms", "build_ms", "with_normals_ms", "view_ms"]
+NORMAL_COLUMNS = ["x", "config", "ms", "cpu_ms", "build_ms", "build_cpu_ms", "with_normals_ms", "with_normals_cpu_ms",
+                  "view_ms"]
 
 
 def _table(rows, columns) -> str:
