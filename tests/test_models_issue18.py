@@ -347,3 +347,11 @@ def test_closed_models_are_never_turned():
     slab = build_mesh(v * [1.0, 0.02, 1.0], f)            # a thin closed slab lying in y = 0 is turned to +-y
     view = default_view(slab.positions, slab.faces, theta=1.5707963, phi=0.0)
     assert view is not None and view["axis"] in ("+y", "-y")
+
+
+def test_normal_split_benchmark_rows():
+    from renderer.bench.costs import normal_split_scaling
+
+    rows = normal_split_scaling(segments=(8, 16), repeats=1)
+    assert [(r["config"], r["x"]) for r in rows] == [("shared", 48), ("soup", 48), ("shared", 224), ("soup", 224)]
+    assert all(r[k] > 0 for r in rows for k in ("ms", "cpu_ms", "build_ms", "with_normals_ms", "view_ms"))
