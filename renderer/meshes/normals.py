@@ -55,8 +55,8 @@ def weld_ids(positions, *, weld=WELD):
     return ids.reshape(-1).astype(np.int64)
 
 
-def corner_angles(positions, faces):
-    """Interior angle (radians) at each corner, ``(M, 3)``.
+def corner_angles(positions, faces, *, twice_area=None):
+    """Interior angle (radians) at each corner, ``(M, 3)``; ``twice_area`` (|face normal|) if known.
 
     Examples
     --------
@@ -67,26 +67,28 @@ def corner_angles(positions, faces):
     p = np.asarray(positions, np.float64)
     a, b, c = (p[faces[:, k]] for k in range(3))
     ab, bc, ca = b - a, c - b, a - c
-    twice_area = np.linalg.norm(np.cross(ab, -ca), axis=1)        # |sin| x |e1| |e2|, the same at every corner
+    if twice_area is None:                                         # |sin| x |e1| |e2|, the same at every corner
+        twice_area = np.linalg.norm(np.cross(ab, -ca), axis=1)
     dots = -np.stack([np.einsum("ij,ij->i", ab, ca), np.einsum("ij,ij->i", bc, ab), np.einsum("ij,ij->i", ca, bc)], 1)
     return np.arctan2(twice_area[:, None], dots)
 
 
 def _edge_incidences(welded):
-    """Directed face edges sorted by undirected key: ``(key, face, forward, corner_lo, corner_hi)``."""
-    n_faces = len(welded)
+    """Directed face edges sorted by undirected key: ``(key, face, forward, corner_lo, corner_hi)``.
+
+    Edge k of a face runs from its corner k to corner k+1; incidence ``i`` of the sorted list is corner
+    ``order[i]``. Edges whose two ends weld into one vertex are left out.
+    """
     start = welded.reshape(-1)
-    end = np.roll(welded, -1, axis=1).reshape(-1)
-    corner = np.arange(3 * n_faces)
-    corner_next = (corner // 3) * 3 + (corner + 1) % 3
-    ok = start != end
-    start, end, corner, corner_next = start[ok], end[ok], corner[ok], corner_next[ok]
-    forward = start < end
-    lo, hi = np.minimum(start, end), np.maximum(start, end)
-    key = lo * (int(welded.max()) + 1) + hi
-    order = np.argsort(key, kind="stable")
-    return (key[order], corner[order] // 3, forward[order],
-            np.where(forward, corner, corner_next)[order], np.where(forward, corner_next, corner)[order])
+    end = welded[:, [1, 2, 0]].reshape(-1)
+    key = np.minimum(start, end) * (int(welded.max()) + 1) + np.maximum(start, end)
+    collapsed = start == end
+    key[collapsed] = -1                                 # sorted first, then dropped
+    order = np.argsort(key, kind="stable")[int(np.count_nonzero(collapsed)):]
+    forward = start[order] < end[order]
+    corner_next = order + 1 - 3 * (order % 3 == 2)
+    corner_lo = np.where(forward, order, corner_next)
+    return key[order], order // 3, forward, corner_lo, order + corner_next - corner_lo
 
 
 def _face_pairs(key):
@@ -109,6 +111,19 @@ def _unit_rows(v, fallback):
     out = np.broadcast_to(fallback, v.shape).copy()
     out[ok] = v[ok] / np.sqrt(length2[ok])[:, None]
     return out
+
+
+def _first_and_inverse(key):
+    """``np.unique(key, return_index=True, return_inverse=True)[1:]`` with an unstable sort: ``first`` is
+    *a* position of each distinct key (ascending), not necessarily the first one."""
+    perm = np.argsort(key)
+    ordered = key[perm]
+    new = np.empty(len(key), bool)
+    new[:1] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=new[1:])
+    inverse = np.empty(len(key), np.int64)
+    inverse[perm] = np.cumsum(new) - 1
+    return perm[new], inverse
 
 
 def _components(n, a, b):
@@ -169,7 +184,10 @@ def crease_normals(positions, faces, *, crease_angle=CREASE_ANGLE, keep=None, we
     faces = np.asarray(faces, np.int64)
     n_faces = len(faces)
     a, b, c = (positions[faces[:, k]] for k in range(3))
-    unit = _unit_rows(np.cross(b - a, c - a), np.zeros(3))
+    cross = np.cross(b - a, c - a)
+    del a, b, c
+    twice_area = np.sqrt(np.einsum("ij,ij->i", cross, cross))
+    unit = _unit_rows(cross, np.zeros(3))
     key, face, forward, corner_lo, corner_hi = _edge_incidences(weld_ids(positions, weld=weld)[faces])
     a, b = _face_pairs(key)
     consistent = forward[a] != forward[b]
@@ -180,21 +198,23 @@ def crease_normals(positions, faces, *, crease_angle=CREASE_ANGLE, keep=None, we
     labels = _components(3 * n_faces, np.r_[corner_lo[a], corner_hi[a]], np.r_[corner_lo[b], corner_hi[b]])
     sign = _orientation(n_faces, face[a], face[b], consistent)
     corner_sign = np.repeat(sign, 3)
-    weights = corner_angles(positions, faces).reshape(-1) * corner_sign
-    corner_face = np.repeat(np.arange(n_faces), 3)
+    weights = corner_angles(positions, faces, twice_area=twice_area) * sign[:, None]            # (M, 3), in each face's winding
     n_groups = int(labels.max()) + 1
-    group_sum = np.stack([np.bincount(labels, weights=weights * unit[corner_face, k], minlength=n_groups)
+    group_sum = np.stack([np.bincount(labels, weights=(weights * unit[:, k, None]).reshape(-1), minlength=n_groups)
                           for k in range(3)], axis=1)
-    fallback = np.zeros((n_groups, 3))
-    fallback[labels] = corner_sign[:, None] * unit[corner_face]   # a group whose sum cancels: one of its faces
-    group_unit = _unit_rows(group_sum, _unit_rows(fallback, np.array([0.0, 1.0, 0.0])))
+    group_unit = _unit_rows(group_sum, np.full(3, np.nan))
+    cancelled = np.isnan(group_unit[:, 0])
+    if cancelled.any():                                  # a group whose sum cancels: the normal of one of its faces
+        one_corner = np.zeros(n_groups, np.int64)
+        one_corner[labels] = np.arange(len(labels))
+        pick = one_corner[cancelled]
+        group_unit[cancelled] = _unit_rows(corner_sign[pick, None] * unit[pick // 3], np.array([0.0, 1.0, 0.0]))
     vertex = faces.reshape(-1)
     group = labels * 2 + (corner_sign < 0)
     if keep is not None:
         group = np.where(np.asarray(keep, bool)[vertex], -1, group)
-    out_key = vertex * (2 * n_groups + 1) + group + 1
-    _, first, inverse = np.unique(out_key, return_index=True, return_inverse=True)
+    first, inverse = _first_and_inverse(vertex * (2 * n_groups + 1) + group + 1)
     normals = corner_sign[first, None] * group_unit[labels[first]]
     if keep is not None:
         normals[np.asarray(keep, bool)[vertex[first]]] = 0.0
-    return vertex[first], normals, inverse.reshape(-1, 3).astype(np.int64), n_crease_edges
+    return vertex[first], normals, inverse.reshape(-1, 3), n_crease_edges
