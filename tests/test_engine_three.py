@@ -36,6 +36,8 @@ def pages(tmp_path_factory):
     eh.link_node_modules(out)
     scene = tone_scene(overrides={"output.size": [SIZE, SIZE], "output.samples": 0})
     view = eh.camera_query(scene, size=SIZE)
+    light = "light=" + ",".join(repr(float(v)) for v in scene.light.directional)
+    far = "light=" + ",".join(repr(float(v) * 1000.0) for v in scene.light.directional)   # ~ directional
     sphere = f"mesh=sphere&{view}&antialias=0&highlights=0&silhouettes=0&background={RED}"
     queries = {
         "hatching": sphere,
@@ -43,6 +45,11 @@ def pages(tmp_path_factory):
         **{f"lod{k}_tone{t}": f"mesh=plane&size={SIZE}&antialias=0&lod={k}&tone={t}" for k, t in LOD_PAGES},
         **{f"toon{n}": f"mesh=sphere&{view}&antialias=0&material=toon&bands={n}&background={RED}" for n in BANDS},
         "teapot": f"size={SIZE}",
+        "teapot_fetch_all": f"size={SIZE}&fetch=all",
+        # the same sphere lit by a far point light, a spot light and an added ambient light
+        **{f"lighting_{kind}": f"mesh=sphere&{view.replace(light, far)}&antialias=0&material=lighting&lighttype={kind}"
+                               f"&background={RED}" for kind in ("point", "spot")},
+        "lighting_ambient": sphere + "&material=lighting&ambient=0.25",
     }
     shots = os.environ.get("HATCHGEN_README_SHOTS") == "1"   # make readme-shots: the README's picture
     if shots:
@@ -85,6 +92,22 @@ def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):
     assert three["tonal_range"] > 0.5
 
 
+def test_one_fetch_per_fragment_draws_what_fetching_every_layer_draws(pages):
+    one, every = pages["pages"]["teapot"]["image"], pages["pages"]["teapot_fetch_all"]["image"]
+    assert (one < 128).mean() > 0.02   # ink on the teapot
+    assert np.array_equal(one, every)
+
+
+def test_point_spot_and_ambient_lights_drive_the_tone(pages):
+    directional = pages["pages"]["lighting"]["image"][..., 0].astype(np.float64) / 255.0
+    mask = ~np.all(pages["pages"]["lighting"]["image"] == (255, 0, 0), axis=-1)
+    for kind in ("point", "spot"):
+        lit = pages["pages"][f"lighting_{kind}"]["image"][..., 0].astype(np.float64) / 255.0
+        assert np.abs(lit - directional)[mask].max() <= 2.5 / 255, kind   # a light 1000x farther ~ a sun
+    ambient = pages["pages"]["lighting_ambient"]["image"][..., 0].astype(np.float64) / 255.0
+    assert np.abs(ambient - np.minimum(directional + 0.25, 1.0))[mask].max() <= 1.5 / 255
+
+
 @pytest.mark.parametrize("level, tone", LOD_PAGES)
 def test_far_view_samples_hatchgens_own_level(pages, level, tone):
     image = pages["pages"][f"lod{level}_tone{tone}"]["image"][::-1, :, 0].astype(np.float64)  # rows from v = 0
@@ -96,7 +119,7 @@ def test_far_view_samples_hatchgens_own_level(pages, level, tone):
     stroke_vs_box = np.abs(own - box).mean() / 255.0
     to_box = np.abs(image - box).mean() / 255.0
     assert stroke_vs_box > 0.02, "this level does not tell stroke mips from box mips"
-    assert to_own <= 0.1 * stroke_vs_box and to_own < 0.005, (to_own, stroke_vs_box)
+    assert to_own <= 0.001, (to_own, stroke_vs_box)   # 0 here: the texels of level k, exactly
     assert to_box > 0.9 * stroke_vs_box
 
 
