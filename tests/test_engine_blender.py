@@ -138,3 +138,20 @@ def test_teapot_renders_with_ink_paper_and_silhouettes(renders):
     gray = image[..., 0][mask]
     assert 0.1 * SIZE * SIZE < mask.sum() < 0.6 * SIZE * SIZE
     assert (gray < 40).mean() > 0.05 and (gray > 215).mean() > 0.2
+
+
+def test_exported_script_runs_as_is_on_blenders_default_scene(tmp_path):
+    """`blender -b --factory-startup --python <name>_material.py`: builds the material, assigns it to the
+    selected default cube; Blender's own render of its default scene then shows the cube hatched."""
+    eh.require_blender()
+    write_export(tmp_path, export_files(load_atlas("crosshatch", size=256), engine="blender"), last="crosshatch_material.py")
+    small = ("import bpy; s = bpy.context.scene; s.render.resolution_x = s.render.resolution_y = 128; "
+             "s.render.resolution_percentage = 100; s.eevee.taa_render_samples = 1")
+    done = subprocess.run(["blender", "-b", "--factory-startup", "--python", str(tmp_path / "crosshatch_material.py"),
+                           "--python-expr", small, "-o", str(tmp_path / "frame_#"), "-F", "PNG", "-f", "1"],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0 and "hatchgen: built material 'hatchgen crosshatch'" in done.stdout, done.stdout[-2000:]
+    frame = np.asarray(Image.open(tmp_path / "frame_1.png").convert("L")).astype(int)
+    background = np.bincount(frame.ravel()).argmax()
+    cube = frame[np.abs(frame - background) > 4]
+    assert cube.size > 0.08 * frame.size and (cube < 80).mean() > 0.02 and (cube > 200).mean() > 0.2 and cube.std() > 40
