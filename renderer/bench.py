@@ -58,8 +58,8 @@ COLUMNS = ("stage", "shader", "config", "error", "ms", "pareto", "renderer", "re
            "ref_error", "size", "samples", "filter", "mode", "lighting", "blend", "cpu", "gpu", "date")
 
 
-def base_scene(*, size=512, samples=4, atlas_size=512, **changes):
-    """The benchmark's teapot: camera at r = 3.2, uv scale 2, pen-and-ink array mode (defaults otherwise).
+def base_scene(*, size=512, samples=4, aa="msaa", atlas_size=512, **changes):
+    """The benchmark's teapot: camera at r = 3.2, uv scale 2, pen-and-ink array mode, ``[output].aa = aa``.
 
     Examples
     --------
@@ -71,7 +71,7 @@ def base_scene(*, size=512, samples=4, atlas_size=512, **changes):
 
     w, h = (size, size) if np.isscalar(size) else size
     scene = parse_scene({"camera": {"r": 3.2}, "style": {"uv_scale": 2.0, "atlas_size": atlas_size},
-                         "output": {"size": [int(w), int(h)], "samples": samples}})
+                         "output": {"size": [int(w), int(h)], "samples": samples, "aa": aa}})
     return scene.replace(**changes) if changes else scene
 
 
@@ -84,14 +84,19 @@ def config_name(scene) -> str:
     'penink array trilinear blend fragment-lit msaa4 256x256'
     >>> config_name(base_scene(size=64, samples=0, **{"style.shader": "basic", "style.lighting": "vertex"}))
     'basic vertex-lit msaa0 64x64'
+    >>> config_name(base_scene(size=64, aa="edge", **{"style.shader": "toon"}))
+    'toon fragment-lit edge-aa 64x64'
     """
+    from renderer.scene_effects import aa_method
+
     st, out = scene.style, scene.output
     parts = [st.shader]
     if st.shader == "penink":
         parts += [st.mode, st.filter] + (["blend" if st.blend else "no-blend"] if st.mode == "array" else [])
     if st.shader in ("basic", "toon", "penink"):
         parts.append(f"{st.lighting}-lit")
-    parts += [f"msaa{out.samples}", f"{out.size[0]}x{out.size[1]}"]
+    aa = aa_method(scene)
+    parts += ["edge-aa" if aa == "edge" else f"msaa{out.samples if aa == 'msaa' else 0}", f"{out.size[0]}x{out.size[1]}"]
     return " ".join(parts)
 
 

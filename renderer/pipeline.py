@@ -32,6 +32,7 @@ from renderer.gpu import textures as gt
 from renderer.gpu.bindings import bind_scene
 from renderer.gpu.scene_textures import SceneTextures, release_cached
 from renderer.scene import Scene, effects
+from renderer.scene_effects import aa_method
 
 __all__ = ["Renderer", "render", "camera_setup"]
 
@@ -194,8 +195,14 @@ class Renderer:
         self.notes = list(getattr(mesh, "notes", [])) + setup["notes"]
         order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
-        draw, resolve = frame.color_targets(ctx, self._framebuffers, size,
-                                            frame.check_samples(ctx, scene.output.samples))
+        aa = aa_method(scene)
+        if aa == "edge":
+            from renderer.gpu.aa_edge import edge_targets
+
+            draw, resolve = edge_targets(ctx, self._framebuffers, size)
+        else:
+            samples = frame.check_samples(ctx, scene.output.samples) if aa == "msaa" else 0
+            draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples)
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
         for part_scene, first, count in items:
             fragment = part_scene.style.shader
@@ -225,7 +232,7 @@ class Renderer:
         return order, [(scenes.get(group, base), first, count) for group, first, count in ranges]
 
     def _frame_passes(self, scene: Scene, mesh, setup: dict, draw, resolve):
-        """Whole-frame passes the scene asks for: hull outline (before the MSAA resolve), screen edges, paper."""
+        """Whole-frame passes the scene asks for: hull outline (before the MSAA or edge resolve), screen edges, paper."""
         feats = effects(scene)
         st = scene.style
         passes = None
@@ -236,7 +243,12 @@ class Renderer:
         if "OUTLINE_HULL" in feats:
             passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
                         height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
-        if draw is not resolve:
+        if "AA_EDGE" in feats:
+            from renderer.gpu.aa_edge import EdgeResolve
+
+            edge = self._textures.setdefault(("aa-edge",), EdgeResolve(self.ctx))
+            edge.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle)
+        elif draw is not resolve:
             self.ctx.copy_framebuffer(resolve, draw)
         if "OUTLINE_SCREEN" in feats:
             passes.screen_edges(resolve, self._vao, mesh, setup=setup, width_px=st.outline_width,

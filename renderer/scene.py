@@ -33,7 +33,7 @@ from hatchgen.errors import InputError
 from renderer.scene_checks import _boolean, _choice, _fail, _integer, _number, _vector
 from renderer.scene_effects import effects
 from renderer.scene_parts import parse_parts, part_data, replace_part
-from renderer.scene_sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
+from renderer.scene_sections import (AA_METHODS, ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
                                      MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES, THRESHOLD_CALIBRATIONS,
                                      CameraSection, GoochSection, LightSection, MaterialSection, MeshSection,
                                      OutputSection, PartSection, StyleSection)
@@ -268,6 +268,7 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
     output = OutputSection(
         size=tuple(_integer("[output].size", v, 1, 8192) for v in size_v),
         samples=_integer("[output].samples", out.get("samples", od.samples), 0, 16),
+        aa=_choice("[output].aa", out.get("aa", od.aa), AA_METHODS),
         background=_vector("[output].background", out.get("background", od.background), 0.0, 1.0),
     )
     if output.samples not in SAMPLES:

@@ -6,7 +6,32 @@ effect, so a scene pays only for its effects) and state-only features
 """
 from __future__ import annotations
 
-__all__ = ["effects"]
+__all__ = ["effects", "aa_method"]
+
+
+def aa_method(scene) -> str:
+    """The anti-aliasing a scene is drawn with: ``"msaa"``, ``"edge"`` or ``"none"``.
+
+    ``[output].aa = "auto"`` (the default) is ``"edge"`` for pen-and-ink and toon (the shaders whose
+    interiors are already filtered) and ``"msaa"`` for the others; ``"msaa"`` with fewer than 2
+    ``[output].samples`` is ``"none"``.
+
+    Examples
+    --------
+    >>> from renderer.scene import parse_scene
+    >>> aa_method(parse_scene({})), aa_method(parse_scene({"style": {"shader": "basic"}}))
+    ('edge', 'msaa')
+    >>> aa_method(parse_scene({"output": {"aa": "msaa", "samples": 0}}))
+    'none'
+    """
+    from renderer.scene_sections import AA_EDGE_SHADERS
+
+    aa = scene.output.aa
+    if aa == "auto":
+        aa = "edge" if scene.style.shader in AA_EDGE_SHADERS else "msaa"
+    if aa == "msaa" and scene.output.samples < 2:
+        aa = "none"
+    return aa
 
 
 def effects(scene) -> frozenset:
@@ -56,6 +81,9 @@ def effects(scene) -> frozenset:
         out.add("MIPMAP")
         if st.filter.startswith("aniso"):
             out.add("ANISOTROPY")
-    if scene.output.samples > 1:
+    aa = aa_method(scene)
+    if aa == "msaa":
         out.add("MSAA")
+    elif aa == "edge":
+        out.add("AA_EDGE")
     return frozenset(out)

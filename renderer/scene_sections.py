@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
-           "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection", "MaterialSection",
+           "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "AA_METHODS", "AA_EDGE_SHADERS", "MeshSection", "MaterialSection",
            "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection", "OutputSection",
            "SECTIONS", "MATERIAL_KEYS"]
 
@@ -35,6 +35,10 @@ TEXTURES = ("atlas", "checker")
 BUILTIN_MESHES = ("teapot", "sphere", "torus")
 ATLAS_PRESETS = ("crosshatch", "stipple", "bricks", "pencil", "comic", "p", "o", "i", "u")
 SAMPLES = (0, 1, 2, 4, 8, 16)
+#: [output].aa: "auto" = edge for penink and toon, msaa for the other shaders (renderer.scene_effects.aa_method)
+AA_METHODS = ("auto", "msaa", "edge", "none")
+#: the shaders "auto" anti-aliases with the edge resolve
+AA_EDGE_SHADERS = ("penink", "toon")
 
 
 @dataclass(frozen=True)
@@ -126,7 +130,8 @@ class PartSection:
 @dataclass(frozen=True)
 class OutputSection:
     size: tuple = (1024, 1024)
-    samples: int = 4
+    samples: int = 4                    # MSAA sample count (aa = "msaa")
+    aa: str = "auto"                    # auto | msaa | edge | none (renderer.scene_effects.aa_method)
     background: tuple = (1.0, 1.0, 1.0)
 
 

@@ -52,6 +52,8 @@ FEATURES = {
     "OUTLINE_SCREEN": ("state", "second pass: edges from depth and normal discontinuities of a G-buffer-lite target"),
     "OUTLINE_HULL": ("state", "second pass: inverted hull (front faces culled, pushed along normals) + crease lines"),
     "PAPER_GRAIN": ("state", "full-frame pass multiplying by hatchgen's procedural paper grain"),
+    "AA_EDGE": ("state", "edge anti-aliasing: feature-edge geometry stage + edge target, then a resolve pass "
+                         "mixing each pixel crossed by an edge with its neighbour by the exact covered area"),
     "PARTS": ("state", "one draw call per mesh part, each with its own atlas / style / material"),
 }
 SHADER_FEATURES = frozenset(k for k, (kind, _) in FEATURES.items() if kind == "shader")

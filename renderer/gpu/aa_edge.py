@@ -1,0 +1,187 @@
+"""Edge anti-aliasing (``[output].aa = "edge"``): shade every pixel once, then smooth the geometric edges.
+
+The scene's own programs are untouched: the frame is shaded once per pixel
+into a colour texture with a depth texture. Then :class:`EdgeResolve` copies
+it to the output and draws the mesh's edges once more (GL_LINES_ADJACENCY,
+:func:`feature_edges`): the geometry stage ``shaders/aa_edge.geom`` keeps the
+*feature* edges (silhouettes, found per frame; boundaries, creases, normal
+seams and part boundaries, marked in the index buffer) as thin screen-space
+quads, and ``shaders/aa_edge.frag`` mixes each pixel the edge crosses with
+its neighbour across the edge by the exact area the edge cuts from the pixel
+square (:func:`box_coverage`). Only the pixels along feature edges run it.
+
+Examples
+--------
+>>> import numpy as np
+>>> box_coverage(np.array([[1.0, 0.0]]), np.array([0.25])).round(3).tolist()   # vertical edge 1/4 px right of centre
+[0.75]
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from renderer.shaderlib import compose
+
+__all__ = ["box_coverage", "feature_edges", "edge_targets", "EdgeResolve"]
+
+
+def box_coverage(normal, distance) -> np.ndarray:
+    """Area of the unit pixel square on the inner side of a straight edge (numpy twin of ``aa_coverage_pars``).
+
+    Parameters
+    ----------
+    normal : (..., 2) array
+        Unit normal of the edge, pointing inside.
+    distance : (...) array
+        Signed distance from the pixel centre to the edge, positive when the centre is inside.
+
+    Returns
+    -------
+    (...) float64 array in [0, 1].
+
+    Examples
+    --------
+    >>> n = np.array([[1.0, 1.0]]) / np.sqrt(2)
+    >>> box_coverage(n, np.array([0.0])).tolist(), box_coverage(n, np.array([0.8])).tolist()
+    ([0.5], [1.0])
+    """
+    n = np.abs(np.asarray(normal, np.float64))
+    d = np.asarray(distance, np.float64)
+    a, b = n.max(axis=-1), n.min(axis=-1)
+    t = np.abs(d)
+    inner = 0.5 * (a - b)
+    u = t - inner
+    ramp = inner / a + u / a - u * u / (2.0 * a * np.maximum(b, 1e-12))
+    g = np.where(t <= inner, t / np.maximum(a, 1e-6), np.where(t < 0.5 * (a + b), ramp, 0.5))
+    return np.clip(0.5 + np.sign(d) * g, 0.0, 1.0)
+
+
+def feature_edges(positions, normals, faces, *, crease_angle: float, face_group=None,
+                  weld: float = 1e-5) -> np.ndarray:
+    """``(E, 4)`` uint32 GL_LINES_ADJACENCY indices, one row per mesh edge: ``apex1, a, b, apex2``.
+
+    The apexes are the opposite vertices of the edge's two faces (vertices closer than
+    ``weld`` are one), so the geometry stage can tell silhouettes per frame. A *static*
+    feature edge gets ``apex2 = apex1``, which the geometry stage always takes as a feature:
+    boundary and non-manifold edges, creases (faces meeting at more than ``crease_angle``
+    degrees), normal seams (the faces' vertex normals differing by more than
+    ``crease_angle``) and, with ``face_group`` (a label per face), part boundaries.
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]])
+    >>> n = np.tile([0.0, 0, 1], (4, 1))
+    >>> f = np.array([[0, 1, 2], [2, 1, 3]])            # a flat quad: one shared edge, four boundary edges
+    >>> feature_edges(p, n, f, crease_angle=60).tolist()
+    [[2, 0, 1, 2], [1, 0, 2, 1], [0, 1, 2, 3], [2, 1, 3, 2], [1, 2, 3, 1]]
+    >>> feature_edges(p, n, f, crease_angle=60, face_group=[0, 1])[2].tolist()   # a part boundary: static
+    [0, 1, 2, 0]
+    """
+    positions = np.asarray(positions, np.float64)
+    faces = np.asarray(faces, np.int64).reshape(-1, 3)
+    normals = np.asarray(normals, np.float64)
+    _, ids = np.unique(np.round(positions / weld).astype(np.int64), axis=0, return_inverse=True)
+    ids = ids.reshape(-1)
+    fn = np.cross(positions[faces[:, 1]] - positions[faces[:, 0]], positions[faces[:, 2]] - positions[faces[:, 0]])
+    fn /= np.maximum(np.linalg.norm(fn, axis=1, keepdims=True), 1e-300)
+    a = faces.reshape(-1)                                # half-edge 3f+k: edge k of face f, a -> b, apex o
+    b = faces[:, [1, 2, 0]].reshape(-1)
+    o = faces[:, [2, 0, 1]].reshape(-1)
+    face = np.repeat(np.arange(len(faces)), 3)
+    ka, kb = ids[a], ids[b]
+    keep = ka != kb
+    swap = ka > kb
+    lo, hi = np.where(swap, b, a), np.where(swap, a, b)  # original vertices in welded order
+    key = np.minimum(ka, kb) * (int(ids.max()) + 1) + np.maximum(ka, kb)
+    order = np.argsort(np.where(keep, key, -1), kind="stable")
+    order = order[keep[order]]
+    sk = key[order]
+    starts = np.flatnonzero(np.r_[True, sk[1:] != sk[:-1]]) if len(sk) else np.zeros(0, np.int64)
+    counts = np.diff(np.r_[starts, len(sk)])
+    h1 = order[starts]
+    h2 = order[np.minimum(starts + 1, len(order) - 1)]
+    cos_limit = math.cos(math.radians(crease_angle))
+    smooth = counts == 2
+    smooth &= np.einsum("ij,ij->i", fn[face[h1]], fn[face[h2]]) >= cos_limit
+    smooth &= np.einsum("ij,ij->i", normals[lo[h1]], normals[lo[h2]]) >= cos_limit
+    smooth &= np.einsum("ij,ij->i", normals[hi[h1]], normals[hi[h2]]) >= cos_limit
+    if face_group is not None:
+        g = np.asarray(face_group)
+        smooth &= g[face[h1]] == g[face[h2]]
+    apex2 = np.where(smooth, o[h2], o[h1])
+    return np.ascontiguousarray(np.stack([o[h1], a[h1], b[h1], apex2], axis=1), np.uint32)
+
+
+def edge_targets(ctx, cache: dict, size: tuple) -> tuple:
+    """``(draw, resolve)``: draw = RGBA8 colour texture + depth texture (the shading pass), resolve = RGBA8."""
+    key = ("edge", size)
+    if key not in cache:
+        draw = ctx.framebuffer([ctx.texture(size, 4)], ctx.depth_texture(size))
+        resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)])
+        cache[key] = (draw, resolve)
+    return cache[key]
+
+
+class EdgeResolve:
+    """The edge pass of one context: its program and, per mesh, position and feature-edge buffers."""
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self._objects: dict = {}
+
+    def _program(self):
+        if "program" not in self._objects:
+            self._objects["program"] = self.ctx.program(
+                vertex_shader=compose("aa_edge.vert"), geometry_shader=compose("aa_edge.geom"),
+                fragment_shader=compose("aa_edge.frag"))
+        return self._objects["program"]
+
+    def _edges(self, mesh, crease_angle: float):
+        """VAO and index count of the mesh's edges (built once per mesh and crease angle)."""
+        key = ("edges", id(mesh), float(crease_angle))
+        if key not in self._objects:
+            group = np.zeros(mesh.n_faces, np.int64)
+            for k, members in enumerate(mesh.groups.values()):
+                group[np.asarray(members, np.int64)] = k
+            index = feature_edges(mesh.positions, mesh.normals, mesh.faces, crease_angle=crease_angle,
+                                  face_group=group)
+            vbo = self.ctx.buffer(np.ascontiguousarray(mesh.positions, np.float32).tobytes())
+            ibo = self.ctx.buffer(index.tobytes())
+            vao = self.ctx.vertex_array(self._program(), [(vbo, "3f", "in_position")], index_buffer=ibo,
+                                        index_element_size=4)
+            self._objects[key] = (mesh, vbo, ibo, vao, int(index.size))   # mesh kept: its id stays unique
+        return self._objects[key][3], self._objects[key][4]
+
+    def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, depth_tolerance: float = 0.02) -> None:
+        """Copy ``draw``'s colour to ``target``, then redraw the pixels crossed by visible feature edges."""
+        import moderngl
+
+        from renderer.camera import clip_planes
+        from renderer.gpu.programs import set_uniform
+
+        ctx = self.ctx
+        ctx.copy_framebuffer(target, draw)
+        prog = self._program()
+        vao, count = self._edges(mesh, crease_angle)
+        near, far = clip_planes(float(np.linalg.norm(setup["eye"])))
+        draw.color_attachments[0].use(0)
+        draw.depth_attachment.use(1)
+        for name, value in (("uColor", 0), ("uDepth", 1), ("uViewProjection", setup["view_projection"]),
+                            ("uViewport", tuple(float(v) for v in target.size)), ("uNear", near), ("uFar", far),
+                            ("uDepthTolerance", depth_tolerance)):
+            set_uniform(prog, name, value)
+        target.use()
+        ctx.viewport = (0, 0) + tuple(target.size)
+        ctx.disable(moderngl.DEPTH_TEST)
+        try:
+            vao.render(moderngl.LINES_ADJACENCY, vertices=count)
+        finally:
+            ctx.enable(moderngl.DEPTH_TEST)
+
+    def release(self):
+        for key, obj in self._objects.items():
+            for part in (obj[1:4] if key[0] == "edges" else (obj,)):
+                part.release()
+        self._objects = {}
