@@ -13,6 +13,9 @@ error
     Mean absolute difference, in [0, 1], between the frame (RGB8 / 255) and the
     ground truth, averaged over colour channels and over the covered pixels (the
     G-buffer's coverage, dilated by one pixel so anti-aliased silhouettes count).
+edge_error, aa
+    The same mean over the pixels within 2 px of a geometric edge of the scene, and
+    the anti-aliasing method with its parameters (:mod:`renderer.bench_aa`).
     Seed-mode rows are compared with the array-mode truth: their error includes
     what the seed's 5-tile lookup changes.
 ref_error
@@ -54,8 +57,8 @@ SUPERSAMPLE = 4
 MAX_TRUTH_SIDE = 8192
 DEGREES_PER_FRAME = 2.0
 WINDOW = 8
-COLUMNS = ("stage", "shader", "config", "error", "ms", "pareto", "renderer", "readback_ms", "gpu_ms", "flicker",
-           "ref_error", "size", "samples", "filter", "mode", "lighting", "blend", "cpu", "gpu", "date")
+COLUMNS = ("stage", "shader", "config", "error", "ms", "pareto", "renderer", "aa", "edge_error", "readback_ms", "gpu_ms",
+           "flicker", "ref_error", "size", "samples", "filter", "mode", "lighting", "blend", "cpu", "gpu", "date")
 
 
 def base_scene(*, size=512, samples=4, aa="msaa", atlas_size=512, **changes):
@@ -270,7 +273,7 @@ def time_frames(frame_fns, *, frames: int, warmup: int = 2) -> list:
 
 
 def sweep_scenes(*, quick: bool, size=None) -> list:
-    """The swept configurations: filters x MSAA, lighting, blending, seed mode, Phong, toon, render sizes."""
+    """The swept configurations: filters x MSAA, lighting, blending, seed mode, Phong, toon, edge AA, render sizes."""
     from renderer.scene import FILTERS
 
     size = size or (256 if quick else 512)
@@ -282,8 +285,10 @@ def sweep_scenes(*, quick: bool, size=None) -> list:
                    b.replace(**{"style.mode": "seed"}),
                    b.replace(**{"style.shader": "basic"}),
                    b.replace(**{"style.shader": "basic", "style.lighting": "vertex"})]
-        if not quick:
-            scenes.append(b.replace(**{"style.shader": "toon"}))
+        scenes.append(b.replace(**{"style.shader": "toon"}))
+    edge = base_scene(size=size, aa="edge")        # edge anti-aliasing: shaded once, feature edges resolved
+    scenes += [edge, edge.replace(**{"style.filter": "aniso4"}), edge.replace(**{"style.shader": "basic"}),
+               edge.replace(**{"style.shader": "toon"})]
     sizes = (512,) if quick else (256, 1024, 2048)
     scenes += [base_scene(size=s, samples=4) for s in sizes if s != size]
     return scenes
@@ -291,17 +296,20 @@ def sweep_scenes(*, quick: bool, size=None) -> list:
 
 def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_frame=DEGREES_PER_FRAME, mesh=None,
               info=None, log=None) -> list:
-    """One row per scene: error, ref_error, flicker (accuracy) and ms, readback_ms, gpu_ms (time)."""
+    """One row per scene: error, edge_error, ref_error, flicker (accuracy) and ms, readback_ms, gpu_ms (time)."""
     from hatchgen.benchkit import mark_pareto
+    from renderer.bench_aa import EdgeTruths, aa_label
     from renderer.turntable import excess_flicker, render_turntable
 
     info = info or {}
-    truths = Truths(renderer)
+    truths, edges = Truths(renderer), EdgeTruths(renderer)
     times = time_frames([gl_frame(renderer, s, mesh=mesh) for s in scenes], frames=frames)
     rows = []
     for k, (scene, t) in enumerate(zip(scenes, times)):
         image = renderer.render(scene, mesh=mesh)
-        error = image_error(image, truths.image(scene, mesh=mesh), truths.mask(scene, mesh=mesh))
+        truth = truths.image(scene, mesh=mesh)
+        error = image_error(image, truth, truths.mask(scene, mesh=mesh))
+        edge_error = image_error(image, truth, edges.mask(scene, mesh=mesh))
         ref = reference_error(renderer, scene, image, mesh=mesh) if scene.style.shader == "basic" else None
         flick = None
         if turntable_frames >= 2:
@@ -311,9 +319,10 @@ def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_fra
             flick = excess_flicker(test, truth, window=WINDOW)
         st = scene.style
         rows.append({"stage": "render", "shader": st.shader, "config": config_name(scene), "error": error,
-                     "ref_error": ref, "flicker": flick, **t, "size": "x".join(map(str, scene.output.size)),
+                     "aa": aa_label(scene), "edge_error": edge_error, "ref_error": ref, "flicker": flick, **t, "size": "x".join(map(str, scene.output.size)),
                      "samples": scene.output.samples, "filter": st.filter, "mode": st.mode, "lighting": st.lighting,
                      "blend": int(st.blend), **{c: info.get(c) for c in ("renderer", "cpu", "gpu", "date")}})
         if log:
-            log(f"[{k + 1}/{len(scenes)}] {rows[-1]['config']}: error {error:.4f} ms {t['ms']:.2f}")
+            log(f"[{k + 1}/{len(scenes)}] {rows[-1]['config']}: error {error:.4f} edge_error {edge_error:.4f} "
+                f"ms {t['ms']:.2f}")
     return mark_pareto(rows, group_key="shader")

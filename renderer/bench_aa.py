@@ -27,7 +27,7 @@ import numpy as np
 from renderer.bench import area_downsample, base_scene, coverage, gl_frame, image_error, time_frames
 
 __all__ = ["EDGE_SIDE", "EDGE_RADIUS", "DEPTH_JUMP", "aa_label", "edge_factor", "edge_pixels", "geometric_edges",
-           "EdgeTruths", "aa_scenes", "aa_comparison"]
+           "EdgeTruths", "aa_scenes", "aa_comparison", "aa_flicker", "thin_cases", "thin_comparison", "aa_notes"]
 
 EDGE_SIDE = 2048
 EDGE_RADIUS = 2
@@ -146,6 +146,7 @@ def aa_comparison(renderer, truths, edge_truths, *, size, frames: int, mesh=None
         image = renderer.render(scene, mesh=mesh)
         truth = truths.image(scene, mesh=mesh)
         row = {"section": "aa", "shader": shader, "config": config_name(scene), "aa": aa_label(scene),
+               "size": "x".join(map(str, scene.output.size)),
                "samples": scene.output.samples, **t, "total_ms": t["ms"] + (t["readback_ms"] or 0.0),
                "error": image_error(image, truth, truths.mask(scene, mesh=mesh)),
                "edge_error": image_error(image, truth, edge_truths.mask(scene, mesh=mesh))}
@@ -158,3 +159,74 @@ def aa_comparison(renderer, truths, edge_truths, *, size, frames: int, mesh=None
             log(f"aa {row['config']}: total {row['total_ms']:.2f} ms ({row['vs_msaa4_total']:.2f}x msaa4) "
                 f"error {row['error']:.4f} edge_error {row['edge_error']:.4f}")
     return rows
+
+
+def aa_flicker(renderer, truths, *, size=512, frames: int = 24, degrees_per_frame: float = 2.0,
+               shaders=("penink", "toon", "basic"), mesh=None, log=None) -> list:
+    """Turntable flicker of MSAA 4 and edge AA per shader: ``flicker`` (raw) and ``excess_flicker`` (vs the truth)."""
+    from renderer.bench import WINDOW
+    from renderer.turntable import excess_flicker, flicker, render_turntable
+
+    rows = []
+    degrees = degrees_per_frame * frames
+    for shader, scene in aa_scenes(size=size, shaders=shaders):
+        if scene.output.aa == "none":
+            continue
+        test = render_turntable(renderer, scene, frames=frames, degrees=degrees, mesh=mesh)
+        truth = truths.turntable(scene, frames=frames, degrees=degrees, mesh=mesh)
+        rows.append({"section": "flicker", "shader": shader, "aa": aa_label(scene), "frames": frames,
+                     "size": f"{size}x{size}", "flicker": flicker(test, window=WINDOW),
+                     "excess_flicker": excess_flicker(test, truth, window=WINDOW)})
+        if log:
+            log(f"flicker {shader} {rows[-1]['aa']}: {rows[-1]['flicker']:.5f} excess {rows[-1]['excess_flicker']:.5f}")
+    return rows
+
+
+def thin_cases(*, size=512) -> list:
+    """``(case, scene, mesh or None)``: the wireframe teapot and a torus of minor radius 0.02, per AA method."""
+    from renderer.meshes.primitives import torus
+
+    ring = torus(major=1.0, minor=0.02, segments=96)
+    out = []
+    for aa, samples in (("msaa", 4), ("edge", 4), ("none", 0)):
+        out.append(("wireframe teapot", base_scene(size=size, samples=samples, aa=aa, **{"style.shader": "wireframe"}),
+                    None))
+        for shader in ("penink", "basic"):
+            out.append((f"{shader} torus minor 0.02",
+                        base_scene(size=size, samples=samples, aa=aa, **{"style.shader": shader}), ring))
+    return out
+
+
+def thin_comparison(renderer, truths, edge_truths, *, size=512, frames: int = 5, log=None) -> list:
+    """error, edge_error and time of the thin-feature cases (:func:`thin_cases`)."""
+    cases = thin_cases(size=size)
+    times = time_frames([gl_frame(renderer, s, mesh=m) for _, s, m in cases], frames=frames)
+    rows = []
+    for (case, scene, mesh), t in zip(cases, times):
+        image = renderer.render(scene, mesh=mesh)
+        truth = truths.image(scene, mesh=mesh)
+        rows.append({"section": "thin", "case": case, "aa": aa_label(scene), "size": f"{size}x{size}", **t,
+                     "total_ms": t["ms"] + (t["readback_ms"] or 0.0),
+                     "error": image_error(image, truth, truths.mask(scene, mesh=mesh)),
+                     "edge_error": image_error(image, truth, edge_truths.mask(scene, mesh=mesh))})
+        if log:
+            log(f"thin {case} {rows[-1]['aa']}: error {rows[-1]['error']:.4f} edge_error {rows[-1]['edge_error']:.4f}")
+    return rows
+
+
+def aa_notes(aa_rows, head_rows) -> list:
+    """Done-when sentences: edge AA against MSAA 4 per shader, and pen-and-ink edge AA against pyrender."""
+    notes = []
+    for shader in dict.fromkeys(r["shader"] for r in aa_rows):
+        msaa = next(r for r in aa_rows if r["shader"] == shader and r["aa"].startswith("msaa"))
+        edge = next(r for r in aa_rows if r["shader"] == shader and r["aa"].startswith("edge"))
+        notes.append(f"{shader} {edge['config'].split()[-1]}: edge AA {edge['total_ms']:.2f} ms with readback = "
+                     f"{edge['total_ms'] / msaa['total_ms']:.2f}x MSAA 4 ({msaa['total_ms']:.2f} ms); error "
+                     f"{edge['error']:.4f} vs {msaa['error']:.4f}; edge_error {edge['edge_error']:.4f} vs "
+                     f"{msaa['edge_error']:.4f}")
+    peer = [r for r in head_rows if r["config"].startswith("pyrender")]
+    pen = [r for r in aa_rows if r["shader"] == "penink" and r["aa"].startswith("edge")]
+    if peer and pen:
+        notes.append(f"pyrender (msaa4, readback included) {peer[0]['ms']:.2f} ms / penink edge AA "
+                     f"{pen[0]['total_ms']:.2f} ms = {peer[0]['ms'] / pen[0]['total_ms']:.2f}x")
+    return notes

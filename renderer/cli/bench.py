@@ -8,8 +8,11 @@ import click
 
 __all__ = ["bench", "run_bench", "write_results"]
 
-SWEEP_COLUMNS = ["config", "error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
+SWEEP_COLUMNS = ["config", "aa", "error", "edge_error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
 TIME_COLUMNS = ["config", "ms", "readback_ms", "total_ms", "fps", "gpu_ms"]
+AA_COLUMNS = ["section", "shader", "case", "config", "aa", "size", "frames", "ms", "readback_ms", "total_ms",
+              "vs_msaa4_total", "gpu_ms", "error", "edge_error", "flicker", "excess_flicker", "renderer", "cpu", "gpu",
+              "date"]
 
 
 def _table(rows, columns) -> str:
@@ -28,6 +31,7 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
     """Run the sweep, the done-when figures and (full run) scaling and effect cost; return rows and notes."""
     from hatchgen.benchkit import growth_exponent, machine_info
     from renderer import bench as rb
+    from renderer import bench_aa as ba
     from renderer import bench_costs as rc
     from renderer.pipeline import Renderer
 
@@ -39,7 +43,10 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
         scenes = rb.sweep_scenes(quick=quick)
         rows = rb.run_sweep(renderer, scenes, frames=frames, turntable_frames=4 if quick else 8, info=info, log=log)
         head_rows, notes = rc.headline(renderer, size=headline_size, frames=frames, peer=peer, log=log)
-        out = {"info": info, "rows": rows, "headline": head_rows, "notes": notes, "quick": quick, "frames": frames}
+        aa_rows = anti_aliasing(renderer, size=headline_size, frames=frames, log=log)
+        notes = notes + ba.aa_notes([r for r in aa_rows if r["section"] == "aa"], head_rows)
+        out = {"info": info, "rows": rows, "headline": head_rows, "aa": aa_rows, "notes": notes, "quick": quick,
+               "frames": frames}
         if not quick:
             log("scaling: triangles")
             scene = rb.base_scene(size=512, samples=4)
@@ -60,6 +67,17 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
         renderer.release()
 
 
+def anti_aliasing(renderer, *, size, frames: int, log=_log) -> list:
+    """Edge AA against MSAA 4 and none at ``size`` (3 shaders), turntable flicker (24 frames, 512²), thin cases."""
+    from renderer import bench as rb
+    from renderer import bench_aa as ba
+
+    truths, edges = rb.Truths(renderer), ba.EdgeTruths(renderer)
+    rows = ba.aa_comparison(renderer, truths, edges, size=size, frames=frames, log=log)
+    rows += ba.aa_flicker(renderer, truths, size=512, frames=24, log=log)
+    return rows + ba.thin_comparison(renderer, truths, edges, size=512, frames=frames, log=log)
+
+
 def write_results(result: dict, out_dir, *, name: str) -> list:
     """DIR/<name>.csv, .md, .png (+ _headline.csv, and in a full run _scaling.csv, _effects.csv)."""
     from hatchgen.benchkit import machine_header, markdown_table, plot_pareto, write_csv, write_text
@@ -76,6 +94,9 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
              "error: mean |frame − ground truth| in [0, 1] over covered pixels; ground truth = array mode, blend, "
              "aniso16, per-fragment lighting, 4x4 supersampled and area-downsampled; ref_error (Phong rows): "
              "against the float64 reference shading from the G-buffer",
+             "edge_error: the same mean over pixels within 2 px of a geometric edge of the scene (depth discontinuity, "
+             "normal change above the crease angle, part boundary; found in a G-buffer at up to 4x the size); "
+             "aa: the anti-aliasing method (msaa samples=N, edge crease=angle, none)",
              f"flicker: excess mean |Δ 8x8-windowed brightness| between frames of a {rb.DEGREES_PER_FRAME:g}°/frame "
              "turntable, against the ground-truth turntable",
              "ms: one frame bounded by ctx.finish(); readback_ms: RGB8 glReadPixels timed apart; gpu_ms: GL timer "
@@ -85,6 +106,17 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
           "## Accuracy versus time", "", markdown_table(result["rows"], columns=SWEEP_COLUMNS), "",
           "## Done-when figures", "", _table(result["headline"], TIME_COLUMNS), ""]
     md += [f"- {n}" for n in result["notes"]]
+    if result.get("aa"):
+        aa = result["aa"]
+        paths.append(write_csv(out_dir / f"{name}_aa.csv", [{**r, **machine} for r in aa], columns=AA_COLUMNS))
+        md += ["", "## Anti-aliasing: edge AA vs MSAA 4 (error, edge_error: module renderer.bench_aa)", "",
+               _table([r for r in aa if r["section"] == "aa"], ["config", "aa", "ms", "readback_ms", "total_ms",
+                                                                "vs_msaa4_total", "error", "edge_error", "gpu_ms"]),
+               "", "Turntable flicker (2°/frame):", "",
+               _table([r for r in aa if r["section"] == "flicker"],
+                      ["shader", "aa", "frames", "size", "flicker", "excess_flicker"]),
+               "", "Thin features:", "",
+               _table([r for r in aa if r["section"] == "thin"], ["case", "aa", "size", "total_ms", "error", "edge_error"])]
     if "scaling" in result:
         sc = [{**r, **machine} for r in result["scaling"]]
         paths.append(write_csv(out_dir / f"{name}_scaling.csv", sc,
@@ -113,7 +145,7 @@ Examples:
   hatchrender bench --quick --no-peer --headline-size 1920x1080
 
 \b
-Writes DIR/render_bench.csv, .md, .png, _headline.csv (+ _scaling.csv, _effects.csv in
+Writes DIR/render_bench.csv, .md, .png, _headline.csv, _aa.csv (+ _scaling.csv, _effects.csv in
 a full run; render_bench_quick.* with --quick) and prints the Markdown table.
 Definitions of error, flicker and time: python -m pydoc renderer.bench""")
 @click.option("--quick", is_flag=True, help="256² sweep and done-when figures only (full adds sizes to 2048², scaling, effects).")
