@@ -10,9 +10,9 @@ import pytest
 from hatchgen.errors import InputError
 from renderer.gpu import aa_edge
 from renderer.meshes.mesh import Mesh
-from renderer.pipeline import camera_setup
+from renderer.gpu.pipeline import camera_setup
 from renderer.scene import parse_scene
-from renderer.scene_effects import aa_method
+from renderer.scene.effects import aa_method
 
 
 def _scene(aa, **style):
@@ -80,7 +80,7 @@ def _record_compose(monkeypatch):
 
 
 def test_edge_pass_composed_only_when_asked(gl_ctx, monkeypatch):
-    from renderer.pipeline import Renderer
+    from renderer.gpu.pipeline import Renderer
 
     seen = _record_compose(monkeypatch)
     r = Renderer(gl_ctx)
@@ -142,8 +142,8 @@ def test_feature_edges_mark_creases_and_leave_smooth_edges_to_the_silhouette_tes
 
 
 def test_edge_aa_changes_only_pixels_at_geometric_edges(renderer):
-    from renderer import bench as rb
-    from renderer.bench_aa import geometric_edges
+    from renderer.bench import sweep as rb
+    from renderer.bench.edges import geometric_edges
 
     scenes = {aa: rb.base_scene(size=96, samples=0, aa=aa, **{"style.shader": "basic"}) for aa in ("none", "edge")}
     images = {aa: renderer.render(s).astype(int) for aa, s in scenes.items()}

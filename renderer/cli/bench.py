@@ -30,10 +30,10 @@ def _log(message: str) -> None:
 def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, frames=None, log=_log) -> dict:
     """Run the sweep, the done-when figures and (full run) scaling and effect cost; return rows and notes."""
     from hatchgen.benchkit import growth_exponent, machine_info
-    from renderer import bench as rb
-    from renderer import bench_aa as ba
-    from renderer import bench_costs as rc
-    from renderer.pipeline import Renderer
+    from renderer.bench import aa as ba
+    from renderer.bench import costs as rc
+    from renderer.bench import sweep as rb
+    from renderer.gpu.pipeline import Renderer
 
     renderer = Renderer()
     try:
@@ -69,10 +69,11 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
 
 def anti_aliasing(renderer, *, size, frames: int, log=_log) -> list:
     """Edge AA against MSAA 4 and none at ``size`` (3 shaders), turntable flicker (24 frames, 512²), thin cases."""
-    from renderer import bench as rb
-    from renderer import bench_aa as ba
+    from renderer.bench import aa as ba
+    from renderer.bench import sweep as rb
+    from renderer.bench.edges import EdgeTruths
 
-    truths, edges = rb.Truths(renderer), ba.EdgeTruths(renderer)
+    truths, edges = rb.Truths(renderer), EdgeTruths(renderer)
     rows = ba.aa_comparison(renderer, truths, edges, size=size, frames=frames, log=log)
     rows += ba.aa_flicker(renderer, truths, size=512, frames=24, log=log)
     return rows + ba.thin_comparison(renderer, truths, edges, size=512, frames=frames, log=log)
@@ -81,7 +82,7 @@ def anti_aliasing(renderer, *, size, frames: int, log=_log) -> list:
 def write_results(result: dict, out_dir, *, name: str) -> list:
     """DIR/<name>.csv, .md, .png (+ _headline.csv, and in a full run _scaling.csv, _effects.csv)."""
     from hatchgen.benchkit import machine_header, markdown_table, plot_pareto, write_csv, write_text
-    from renderer import bench as rb
+    from renderer.bench import sweep as rb
 
     out_dir, info = Path(out_dir), result["info"]
     machine = {c: info[c] for c in ("renderer", "cpu", "gpu", "date")}
@@ -147,7 +148,7 @@ Examples:
 \b
 Writes DIR/render_bench.csv, .md, .png, _headline.csv, _aa.csv (+ _scaling.csv, _effects.csv in
 a full run; render_bench_quick.* with --quick) and prints the Markdown table.
-Definitions of error, flicker and time: python -m pydoc renderer.bench""")
+Definitions of error, flicker and time: python -m pydoc renderer.bench.sweep""")
 @click.option("--quick", is_flag=True, help="256² sweep and done-when figures only (full adds sizes to 2048², scaling, effects).")
 @click.option("--out", "out_dir", default="bench/results", show_default=True, type=click.Path(file_okay=False),
               help="Output directory.")
@@ -160,7 +161,7 @@ def bench(quick, out_dir, name, headline_size, no_peer, frames):
     measure error against a supersampled ground truth, turntable flicker and frame time
     of each configuration in one run; mark the Pareto front."""
     from hatchgen.benchkit import markdown_table
-    from renderer.cli.render import parse_size
+    from renderer.cli.helpers import parse_size
 
     size = tuple(parse_size(headline_size))
     Path(out_dir).mkdir(parents=True, exist_ok=True)

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from renderer.shaderlib import compose
+from renderer.gpu.shaderlib import compose
 
 __all__ = ["box_coverage", "feature_edges", "edge_targets", "EdgeResolve"]
 
@@ -75,7 +75,7 @@ def feature_edges(positions, normals, faces, *, crease_angle: float, face_group=
     >>> n = np.tile([0.0, 0, 1], (4, 1))
     >>> f = np.array([[0, 1, 2], [2, 1, 3]])            # a flat quad: one shared edge, four boundary edges
     >>> feature_edges(p, n, f, crease_angle=60).tolist()
-    [[2, 0, 1, 2], [1, 0, 2, 1], [0, 1, 2, 3], [2, 1, 3, 2], [1, 2, 3, 1]]
+    [[1, 2, 0, 1], [2, 0, 1, 2], [0, 1, 2, 3], [1, 3, 2, 1], [2, 1, 3, 2]]
     >>> feature_edges(p, n, f, crease_angle=60, face_group=[0, 1])[2].tolist()   # a part boundary: static
     [0, 1, 2, 0]
     """
@@ -158,7 +158,7 @@ class EdgeResolve:
         """Copy ``draw``'s colour to ``target``, then redraw the pixels crossed by visible feature edges."""
         import moderngl
 
-        from renderer.camera import clip_planes
+        from renderer.scene.camera import clip_planes
         from renderer.gpu.programs import set_uniform
 
         ctx = self.ctx

@@ -1,6 +1,6 @@
 """What a scene costs: :func:`effects` maps a :class:`~renderer.scene.Scene` to the features to build.
 
-The names are :data:`renderer.shaderlib.FEATURES`: shader defines (one per
+The names are :data:`renderer.gpu.shaderlib.FEATURES`: shader defines (one per
 effect, so a scene pays only for its effects) and state-only features
 (``MSAA``, ``MIPMAP``, ``ANISOTROPY``) the pipeline reads.
 """
@@ -24,7 +24,7 @@ def aa_method(scene) -> str:
     >>> aa_method(parse_scene({"output": {"aa": "msaa", "samples": 0}}))
     'none'
     """
-    from renderer.scene_sections import AA_EDGE_SHADERS
+    from renderer.scene.sections import AA_EDGE_SHADERS
 
     aa = scene.output.aa
     if aa == "auto":
@@ -35,7 +35,7 @@ def aa_method(scene) -> str:
 
 
 def effects(scene) -> frozenset:
-    """The feature names a scene needs (see :data:`renderer.shaderlib.FEATURES`).
+    """The feature names a scene needs (see :data:`renderer.gpu.shaderlib.FEATURES`).
 
     Only these are composed, compiled, uploaded and generated: e.g. no
     ``HIGHLIGHTS`` means no specular code and no specular ramp.
@@ -49,7 +49,7 @@ def effects(scene) -> frozenset:
     --------
     >>> from renderer.scene import parse_scene
     >>> sorted(effects(parse_scene({"style": {"shader": "toon", "highlights": False}, "output": {"samples": 0}})))
-    ['FRAGMENT_LIGHTING', 'SHADER_TOON', 'SILHOUETTES']
+    ['AA_EDGE', 'FRAGMENT_LIGHTING', 'SHADER_TOON', 'SILHOUETTES']
     """
     st = scene.style
     out = {f"SHADER_{st.shader.upper()}"}

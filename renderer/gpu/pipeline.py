@@ -32,7 +32,7 @@ from renderer.gpu import textures as gt
 from renderer.gpu.bindings import bind_scene
 from renderer.gpu.scene_textures import SceneTextures, release_cached
 from renderer.scene import Scene, effects
-from renderer.scene_effects import aa_method
+from renderer.scene.effects import aa_method
 
 __all__ = ["Renderer", "render", "camera_setup"]
 
@@ -68,7 +68,7 @@ def camera_setup(scene: Scene) -> dict:
     >>> setup["eye"].round(3).tolist(), setup["view_projection"].shape
     ([5.0, 0.0, 0.0], (4, 4))
     """
-    from renderer import camera as cam
+    from renderer.scene import camera as cam
 
     theta, phi, r, notes = cam.clamp_orbit(scene.camera.theta, scene.camera.phi, scene.camera.r)
     eye = np.asarray(cam.orbit_position(theta, phi, r), np.float64)
@@ -102,7 +102,7 @@ class Renderer:
 
     def __init__(self, ctx=None):
         if ctx is None:
-            from renderer.context import create_context
+            from renderer.gpu.context import create_context
 
             ctx = create_context()
             self._owns_ctx = True
