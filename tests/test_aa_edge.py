@@ -124,6 +124,8 @@ def test_aa_key_and_auto_default():
     assert aa_method(parse_scene({"style": {"shader": "toon"}})) == "edge"
     assert aa_method(parse_scene({"style": {"shader": "basic"}})) == "msaa"
     assert aa_method(parse_scene({"output": {"aa": "msaa", "samples": 1}})) == "none"
+    assert aa_method(parse_scene({"output": {"samples": 0}})) == "none"                 # no samples: no AA
+    assert aa_method(parse_scene({"output": {"aa": "edge", "samples": 0}})) == "edge"
     with pytest.raises(InputError, match=r"\[output\]\.aa.*fxaa.*auto, msaa, edge, none"):
         parse_scene({"output": {"aa": "fxaa"}})
 

@@ -9,6 +9,7 @@ import click
 from hatchgen.errors import InputError
 from renderer.cli.helpers import parse_size, scene_inputs, write_png
 from renderer.scene import MODES, SHADERS
+from renderer.scene.sections import AA_METHODS
 
 __all__ = ["render"]
 
@@ -21,6 +22,7 @@ __all__ = ["render"]
 @click.option("--mode", type=click.Choice(list(MODES)))
 @click.option("--size", help="WxH, e.g. 1024x1024")
 @click.option("--samples", type=int, help="MSAA samples (0 = off)")
+@click.option("--aa", type=click.Choice(list(AA_METHODS)), help="anti-aliasing (auto: edge for penink and toon)")
 @click.option("--lighting", type=click.Choice(["vertex", "fragment"]))
 @click.option("--theta", type=float, help="camera polar angle (rad)")
 @click.option("--phi", type=float, help="camera azimuth (rad)")
@@ -30,7 +32,7 @@ __all__ = ["render"]
 @click.option("--no-highlights", is_flag=True)
 @click.option("--no-silhouettes", is_flag=True)
 @click.option("--out", required=True, type=click.Path(dir_okay=False), help="output PNG")
-def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta, phi, radius, light_theta,
+def render(scene_file, mesh, shader, atlas, mode, size, samples, aa, lighting, theta, phi, radius, light_theta,
            light_phi, no_highlights, no_silhouettes, out):
     """Render SCENE_FILE (TOML; default: the teapot in pen-and-ink array mode) to --out.
 
@@ -43,7 +45,8 @@ def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta
 
     overrides = {}
     for key, value in (("mesh.source", mesh), ("style.shader", shader), ("style.atlas", atlas),
-                       ("style.mode", mode), ("output.samples", samples), ("style.lighting", lighting),
+                       ("style.mode", mode), ("output.samples", samples), ("output.aa", aa),
+                       ("style.lighting", lighting),
                        ("camera.theta", theta), ("camera.phi", phi), ("camera.r", radius),
                        ("light.theta", light_theta), ("light.phi", light_phi)):
         if value is not None:

@@ -196,13 +196,13 @@ class Renderer:
         order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
         aa = aa_method(scene)
+        samples = frame.check_samples(ctx, scene.output.samples)  # a count this GL cannot do is bad input either way
         if aa == "edge":
             from renderer.gpu.aa_edge import edge_targets
 
             draw, resolve = edge_targets(ctx, self._framebuffers, size)
         else:
-            samples = frame.check_samples(ctx, scene.output.samples) if aa == "msaa" else 0
-            draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples)
+            draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples if aa == "msaa" else 0)
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
         for part_scene, first, count in items:
             fragment = part_scene.style.shader

@@ -12,23 +12,26 @@ __all__ = ["effects", "aa_method"]
 def aa_method(scene) -> str:
     """The anti-aliasing a scene is drawn with: ``"msaa"``, ``"edge"`` or ``"none"``.
 
-    ``[output].aa = "auto"`` (the default) is ``"edge"`` for pen-and-ink and toon (the shaders whose
-    interiors are already filtered) and ``"msaa"`` for the others; ``"msaa"`` with fewer than 2
-    ``[output].samples`` is ``"none"``.
+    ``[output].aa = "auto"`` (the default) follows ``[output].samples``: with 2 or more it is
+    ``"edge"`` for pen-and-ink and toon (the shaders whose interiors need no supersampling) and
+    ``"msaa"`` for the others; with 0 or 1 it is ``"none"``. ``"msaa"`` with fewer than 2 samples
+    is ``"none"``; ``"edge"`` and ``"none"`` ignore ``samples``.
 
     Examples
     --------
     >>> from renderer.scene import parse_scene
     >>> aa_method(parse_scene({})), aa_method(parse_scene({"style": {"shader": "basic"}}))
     ('edge', 'msaa')
-    >>> aa_method(parse_scene({"output": {"aa": "msaa", "samples": 0}}))
-    'none'
+    >>> aa_method(parse_scene({"output": {"samples": 0}})), aa_method(parse_scene({"output": {"aa": "edge", "samples": 0}}))
+    ('none', 'edge')
     """
     from renderer.scene.sections import AA_EDGE_SHADERS
 
     aa = scene.output.aa
     if aa == "auto":
         aa = "edge" if scene.style.shader in AA_EDGE_SHADERS else "msaa"
+        if scene.output.samples < 2:
+            aa = "none"
     if aa == "msaa" and scene.output.samples < 2:
         aa = "none"
     return aa
@@ -49,7 +52,7 @@ def effects(scene) -> frozenset:
     --------
     >>> from renderer.scene import parse_scene
     >>> sorted(effects(parse_scene({"style": {"shader": "toon", "highlights": False}, "output": {"samples": 0}})))
-    ['AA_EDGE', 'FRAGMENT_LIGHTING', 'SHADER_TOON', 'SILHOUETTES']
+    ['FRAGMENT_LIGHTING', 'SHADER_TOON', 'SILHOUETTES']
     """
     st = scene.style
     out = {f"SHADER_{st.shader.upper()}"}

@@ -35,7 +35,8 @@ TEXTURES = ("atlas", "checker")
 BUILTIN_MESHES = ("teapot", "sphere", "torus")
 ATLAS_PRESETS = ("crosshatch", "stipple", "bricks", "pencil", "comic", "p", "o", "i", "u")
 SAMPLES = (0, 1, 2, 4, 8, 16)
-#: [output].aa: "auto" = edge for penink and toon, msaa for the other shaders (renderer.scene_effects.aa_method)
+#: [output].aa: "auto" = with samples >= 2 edge for penink and toon, msaa for the others; none with 0 or 1
+#: (renderer.scene.effects.aa_method)
 AA_METHODS = ("auto", "msaa", "edge", "none")
 #: the shaders "auto" anti-aliases with the edge resolve
 AA_EDGE_SHADERS = ("penink", "toon")
@@ -131,7 +132,7 @@ class PartSection:
 class OutputSection:
     size: tuple = (1024, 1024)
     samples: int = 4                    # MSAA sample count (aa = "msaa")
-    aa: str = "auto"                    # auto | msaa | edge | none (renderer.scene_effects.aa_method)
+    aa: str = "auto"                    # auto | msaa | edge | none (renderer.scene.effects.aa_method)
     background: tuple = (1.0, 1.0, 1.0)
 
 
