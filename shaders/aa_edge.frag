@@ -25,9 +25,9 @@ void main() {
     vec2 mine = d >= 0.0 ? aaLine.xy : -aaLine.xy;       // normal towards this pixel's side
     float keep = box_coverage(mine, abs(d));
     if (keep >= 1.0) discard;
-    ivec2 step = abs(mine.x) >= abs(mine.y) ? ivec2(mine.x > 0.0 ? -1 : 1, 0) : ivec2(0, mine.y > 0.0 ? -1 : 1);
+    ivec2 across = abs(mine.x) >= abs(mine.y) ? ivec2(mine.x > 0.0 ? -1 : 1, 0) : ivec2(0, mine.y > 0.0 ? -1 : 1);
     ivec2 hi = textureSize(uColor, 0) - 1;
-    ivec2 q = clamp(p + step, ivec2(0), hi);
+    ivec2 q = clamp(p + across, ivec2(0), hi);
     ivec2 open = d >= 0.0 ? q : p;
     if (eye_depth(texelFetch(uDepth, open, 0).r) < aaEyeDepth * (1.0 - uDepthTolerance)) discard;
     fragColor = mix(texelFetch(uColor, q, 0), texelFetch(uColor, p, 0), keep);
