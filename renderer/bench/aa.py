@@ -12,7 +12,7 @@ from __future__ import annotations
 from renderer.bench.edges import aa_label
 from renderer.bench.sweep import base_scene, gl_frame, image_error, time_frames
 
-__all__ = ["aa_scenes", "aa_comparison", "aa_flicker", "thin_cases", "thin_comparison", "aa_notes"]
+__all__ = ["aa_scenes", "aa_comparison", "aa_flicker", "thin_cases", "thin_comparison", "aa_notes", "peer_rounds"]
 
 
 def aa_scenes(*, size, shaders=("penink", "toon", "basic")) -> list:
@@ -103,8 +103,8 @@ def thin_comparison(renderer, truths, edge_truths, *, size=512, frames: int = 5,
     return rows
 
 
-def aa_notes(aa_rows, head_rows) -> list:
-    """Done-when sentences: edge AA against MSAA 4 per shader, and pen-and-ink edge AA against pyrender."""
+def aa_notes(aa_rows, peer=None) -> list:
+    """Done-when sentences: edge AA against MSAA 4 per shader, and (``peer``: :func:`peer_rounds`) pyrender."""
     notes = []
     for shader in dict.fromkeys(r["shader"] for r in aa_rows):
         msaa = next(r for r in aa_rows if r["shader"] == shader and r["aa"].startswith("msaa"))
@@ -113,9 +113,33 @@ def aa_notes(aa_rows, head_rows) -> list:
                      f"{edge['total_ms'] / msaa['total_ms']:.2f}x MSAA 4 ({msaa['total_ms']:.2f} ms); error "
                      f"{edge['error']:.4f} vs {msaa['error']:.4f}; edge_error {edge['edge_error']:.4f} vs "
                      f"{msaa['edge_error']:.4f}")
-    peer = [r for r in head_rows if r["config"].startswith("pyrender")]
-    pen = [r for r in aa_rows if r["shader"] == "penink" and r["aa"].startswith("edge")]
-    if peer and pen:
-        notes.append(f"pyrender (msaa4, readback included) {peer[0]['ms']:.2f} ms / penink edge AA "
-                     f"{pen[0]['total_ms']:.2f} ms = {peer[0]['ms'] / pen[0]['total_ms']:.2f}x")
+    if peer:
+        notes.append(f"pyrender {peer['version']} (msaa4, readback included) {peer['pyrender_ms']:.2f} ms / penink "
+                     f"edge AA {peer['penink_edge_ms']:.2f} ms = {peer['ratio']:.2f}x (medians of rounds alternating "
+                     "the two)")
     return notes
+
+
+def peer_rounds(renderer, *, size, frames: int, rounds: int = 3, log=None) -> dict:
+    """pyrender (MSAA 4, own process) against pen-and-ink edge AA, alternated round by round.
+
+    Each round times ``frames`` frames of ours (readback included), then ``frames`` of pyrender;
+    the ratio is of the medians over rounds, so load that drifts between the two hits both.
+    Returns ``{"pyrender_ms", "penink_edge_ms", "ratio", "version"}`` or raises RuntimeError.
+    """
+    import statistics
+
+    from renderer.bench.costs import peer_ms
+
+    scene = base_scene(size=size, aa="edge")
+    ours, theirs, version = [], [], "?"
+    for k in range(rounds):
+        t = time_frames([gl_frame(renderer, scene)], frames=frames)[0]
+        ours.append(t["ms"] + (t["readback_ms"] or 0.0))
+        p = peer_ms(size=scene.output.size, frames=frames)
+        theirs.append(p["ms"])
+        version = p["version"]
+        if log:
+            log(f"peer round {k + 1}/{rounds}: penink edge AA {ours[-1]:.2f} ms, pyrender {theirs[-1]:.2f} ms")
+    a, b = statistics.median(theirs), statistics.median(ours)
+    return {"pyrender_ms": a, "penink_edge_ms": b, "ratio": a / b, "version": version}

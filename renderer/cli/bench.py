@@ -44,7 +44,13 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
         rows = rb.run_sweep(renderer, scenes, frames=frames, turntable_frames=4 if quick else 8, info=info, log=log)
         head_rows, notes = rc.headline(renderer, size=headline_size, frames=frames, peer=peer, log=log)
         aa_rows = anti_aliasing(renderer, size=headline_size, frames=frames, log=log)
-        notes = notes + ba.aa_notes([r for r in aa_rows if r["section"] == "aa"], head_rows)
+        peer_aa = None
+        if peer:
+            try:
+                peer_aa = ba.peer_rounds(renderer, size=headline_size, frames=frames, log=log)
+            except RuntimeError as exc:
+                log(f"pyrender rounds: not available here ({exc})")
+        notes = notes + ba.aa_notes([r for r in aa_rows if r["section"] == "aa"], peer_aa)
         out = {"info": info, "rows": rows, "headline": head_rows, "aa": aa_rows, "notes": notes, "quick": quick,
                "frames": frames}
         if not quick:
@@ -110,7 +116,7 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
     if result.get("aa"):
         aa = result["aa"]
         paths.append(write_csv(out_dir / f"{name}_aa.csv", [{**r, **machine} for r in aa], columns=AA_COLUMNS))
-        md += ["", "## Anti-aliasing: edge AA vs MSAA 4 (error, edge_error: module renderer.bench_aa)", "",
+        md += ["", "## Anti-aliasing: edge AA vs MSAA 4 (modules renderer.bench.aa, renderer.bench.edges)", "",
                _table([r for r in aa if r["section"] == "aa"], ["config", "aa", "ms", "readback_ms", "total_ms",
                                                                 "vs_msaa4_total", "error", "edge_error", "gpu_ms"]),
                "", "Turntable flicker (2°/frame):", "",
