@@ -45,6 +45,7 @@ def pages(tmp_path_factory):
         **{f"lod{k}_tone{t}": f"mesh=plane&size={SIZE}&antialias=0&lod={k}&tone={t}" for k, t in LOD_PAGES},
         **{f"toon{n}": f"mesh=sphere&{view}&antialias=0&material=toon&bands={n}&background={RED}" for n in BANDS},
         "teapot": f"size={SIZE}",
+        "teapot_fetch_all": f"size={SIZE}&fetch=all",
         # the same sphere lit by a far point light, a spot light and an added ambient light
         **{f"lighting_{kind}": f"mesh=sphere&{view.replace(light, far)}&antialias=0&material=lighting&lighttype={kind}"
                                f"&background={RED}" for kind in ("point", "spot")},
@@ -91,6 +92,12 @@ def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):
     assert three["tonal_range"] > 0.5
 
 
+def test_one_fetch_per_fragment_draws_what_fetching_every_layer_draws(pages):
+    one, every = pages["pages"]["teapot"]["image"], pages["pages"]["teapot_fetch_all"]["image"]
+    assert (one < 128).mean() > 0.02   # ink on the teapot
+    assert np.array_equal(one, every)
+
+
 def test_point_spot_and_ambient_lights_drive_the_tone(pages):
     directional = pages["pages"]["lighting"]["image"][..., 0].astype(np.float64) / 255.0
     mask = ~np.all(pages["pages"]["lighting"]["image"] == (255, 0, 0), axis=-1)
@@ -112,7 +119,7 @@ def test_far_view_samples_hatchgens_own_level(pages, level, tone):
     stroke_vs_box = np.abs(own - box).mean() / 255.0
     to_box = np.abs(image - box).mean() / 255.0
     assert stroke_vs_box > 0.02, "this level does not tell stroke mips from box mips"
-    assert to_own <= 0.1 * stroke_vs_box and to_own < 0.005, (to_own, stroke_vs_box)
+    assert to_own <= 0.001, (to_own, stroke_vs_box)   # 0 here: the texels of level k, exactly
     assert to_box > 0.9 * stroke_vs_box
 
 

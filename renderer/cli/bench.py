@@ -13,7 +13,8 @@ TIME_COLUMNS = ["config", "ms", "readback_ms", "total_ms", "fps", "gpu_ms"]
 AA_COLUMNS = ["section", "shader", "case", "config", "aa", "size", "frames", "ms", "readback_ms", "total_ms",
               "vs_msaa4_total", "gpu_ms", "error", "edge_error", "flicker", "excess_flicker", "renderer", "cpu", "gpu",
               "date"]
-NORMAL_COLUMNS = ["x", "config", "ms", "build_ms", "with_normals_ms", "view_ms"]
+NORMAL_COLUMNS = ["x", "config", "ms", "cpu_ms", "build_ms", "build_cpu_ms", "with_normals_ms", "with_normals_cpu_ms",
+                  "view_ms"]
 
 
 def _table(rows, columns) -> str:
