@@ -13,6 +13,9 @@ error
     Mean absolute difference, in [0, 1], between the frame (RGB8 / 255) and the
     ground truth, averaged over colour channels and over the covered pixels (the
     G-buffer's coverage, dilated by one pixel so anti-aliased silhouettes count).
+edge_error, aa
+    The same mean over the pixels within 2 px of a geometric edge of the scene, and
+    the anti-aliasing method with its parameters (:mod:`renderer.bench.edges`).
     Seed-mode rows are compared with the array-mode truth: their error includes
     what the seed's 5-tile lookup changes.
 ref_error
@@ -54,12 +57,12 @@ SUPERSAMPLE = 4
 MAX_TRUTH_SIDE = 8192
 DEGREES_PER_FRAME = 2.0
 WINDOW = 8
-COLUMNS = ("stage", "shader", "config", "error", "ms", "pareto", "renderer", "readback_ms", "gpu_ms", "flicker",
-           "ref_error", "size", "samples", "filter", "mode", "lighting", "blend", "cpu", "gpu", "date")
+COLUMNS = ("stage", "shader", "config", "error", "ms", "pareto", "renderer", "aa", "edge_error", "readback_ms", "gpu_ms",
+           "flicker", "ref_error", "size", "samples", "filter", "mode", "lighting", "blend", "cpu", "gpu", "date")
 
 
-def base_scene(*, size=512, samples=4, atlas_size=512, **changes):
-    """The benchmark's teapot: camera at r = 3.2, uv scale 2, pen-and-ink array mode (defaults otherwise).
+def base_scene(*, size=512, samples=4, aa="msaa", atlas_size=512, **changes):
+    """The benchmark's teapot: camera at r = 3.2, uv scale 2, pen-and-ink array mode, ``[output].aa = aa``.
 
     Examples
     --------
@@ -71,7 +74,7 @@ def base_scene(*, size=512, samples=4, atlas_size=512, **changes):
 
     w, h = (size, size) if np.isscalar(size) else size
     scene = parse_scene({"camera": {"r": 3.2}, "style": {"uv_scale": 2.0, "atlas_size": atlas_size},
-                         "output": {"size": [int(w), int(h)], "samples": samples}})
+                         "output": {"size": [int(w), int(h)], "samples": samples, "aa": aa}})
     return scene.replace(**changes) if changes else scene
 
 
@@ -84,14 +87,19 @@ def config_name(scene) -> str:
     'penink array trilinear blend fragment-lit msaa4 256x256'
     >>> config_name(base_scene(size=64, samples=0, **{"style.shader": "basic", "style.lighting": "vertex"}))
     'basic vertex-lit msaa0 64x64'
+    >>> config_name(base_scene(size=64, aa="edge", **{"style.shader": "toon"}))
+    'toon fragment-lit edge-aa 64x64'
     """
+    from renderer.scene.effects import aa_method
+
     st, out = scene.style, scene.output
     parts = [st.shader]
     if st.shader == "penink":
         parts += [st.mode, st.filter] + (["blend" if st.blend else "no-blend"] if st.mode == "array" else [])
     if st.shader in ("basic", "toon", "penink"):
         parts.append(f"{st.lighting}-lit")
-    parts += [f"msaa{out.samples}", f"{out.size[0]}x{out.size[1]}"]
+    aa = aa_method(scene)
+    parts += ["edge-aa" if aa == "edge" else f"msaa{out.samples if aa == 'msaa' else 0}", f"{out.size[0]}x{out.size[1]}"]
     return " ".join(parts)
 
 
@@ -265,7 +273,7 @@ def time_frames(frame_fns, *, frames: int, warmup: int = 2) -> list:
 
 
 def sweep_scenes(*, quick: bool, size=None) -> list:
-    """The swept configurations: filters x MSAA, lighting, blending, seed mode, Phong, toon, render sizes."""
+    """The swept configurations: filters x MSAA, lighting, blending, seed mode, Phong, toon, edge AA, render sizes."""
     from renderer.scene import FILTERS
 
     size = size or (256 if quick else 512)
@@ -277,8 +285,10 @@ def sweep_scenes(*, quick: bool, size=None) -> list:
                    b.replace(**{"style.mode": "seed"}),
                    b.replace(**{"style.shader": "basic"}),
                    b.replace(**{"style.shader": "basic", "style.lighting": "vertex"})]
-        if not quick:
-            scenes.append(b.replace(**{"style.shader": "toon"}))
+        scenes.append(b.replace(**{"style.shader": "toon"}))
+    edge = base_scene(size=size, aa="edge")        # edge anti-aliasing: shaded once, feature edges resolved
+    scenes += [edge, edge.replace(**{"style.filter": "aniso4"}), edge.replace(**{"style.shader": "basic"}),
+               edge.replace(**{"style.shader": "toon"})]
     sizes = (512,) if quick else (256, 1024, 2048)
     scenes += [base_scene(size=s, samples=4) for s in sizes if s != size]
     return scenes
@@ -286,17 +296,20 @@ def sweep_scenes(*, quick: bool, size=None) -> list:
 
 def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_frame=DEGREES_PER_FRAME, mesh=None,
               info=None, log=None) -> list:
-    """One row per scene: error, ref_error, flicker (accuracy) and ms, readback_ms, gpu_ms (time)."""
+    """One row per scene: error, edge_error, ref_error, flicker (accuracy) and ms, readback_ms, gpu_ms (time)."""
     from hatchgen.benchkit import mark_pareto
+    from renderer.bench.edges import EdgeTruths, aa_label
     from renderer.measure.turntable import excess_flicker, render_turntable
 
     info = info or {}
-    truths = Truths(renderer)
+    truths, edges = Truths(renderer), EdgeTruths(renderer)
     times = time_frames([gl_frame(renderer, s, mesh=mesh) for s in scenes], frames=frames)
     rows = []
     for k, (scene, t) in enumerate(zip(scenes, times)):
         image = renderer.render(scene, mesh=mesh)
-        error = image_error(image, truths.image(scene, mesh=mesh), truths.mask(scene, mesh=mesh))
+        truth = truths.image(scene, mesh=mesh)
+        error = image_error(image, truth, truths.mask(scene, mesh=mesh))
+        edge_error = image_error(image, truth, edges.mask(scene, mesh=mesh))
         ref = reference_error(renderer, scene, image, mesh=mesh) if scene.style.shader == "basic" else None
         flick = None
         if turntable_frames >= 2:
@@ -306,9 +319,10 @@ def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_fra
             flick = excess_flicker(test, truth, window=WINDOW)
         st = scene.style
         rows.append({"stage": "render", "shader": st.shader, "config": config_name(scene), "error": error,
-                     "ref_error": ref, "flicker": flick, **t, "size": "x".join(map(str, scene.output.size)),
+                     "aa": aa_label(scene), "edge_error": edge_error, "ref_error": ref, "flicker": flick, **t, "size": "x".join(map(str, scene.output.size)),
                      "samples": scene.output.samples, "filter": st.filter, "mode": st.mode, "lighting": st.lighting,
                      "blend": int(st.blend), **{c: info.get(c) for c in ("renderer", "cpu", "gpu", "date")}})
         if log:
-            log(f"[{k + 1}/{len(scenes)}] {rows[-1]['config']}: error {error:.4f} ms {t['ms']:.2f}")
+            log(f"[{k + 1}/{len(scenes)}] {rows[-1]['config']}: error {error:.4f} edge_error {edge_error:.4f} "
+                f"ms {t['ms']:.2f}")
     return mark_pareto(rows, group_key="shader")
