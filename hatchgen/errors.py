@@ -14,18 +14,42 @@ __all__ = ["InputError", "MeasurementError", "run_cli", "EXIT_INPUT", "EXIT_MEAS
 EXIT_INPUT = 2
 EXIT_MEASURE = 3
 
+#: keyword arguments whose command-line flag is not ``--`` + the keyword with dashes
+FLAGS = {"out_dir": "--out", "nested": "--nest", "crops": "--crop"}
+
 
 class InputError(ValueError):
     """Bad input: the message names the input, the value and what is allowed.
 
+    Library functions name the keyword argument (``InputError("100 is not a power of two ...",
+    keyword="size")`` reads ``"size: 100 is not ..."``); the command line names its flag instead
+    (:meth:`for_flag`, applied by :func:`run_cli`), so a Python caller never reads about a flag.
+
     Parameters
     ----------
     message : str
-        One line, for example ``"--size: 100 is not a power of two (allowed: 32..4096)"``.
+        One line, for example ``"100 is not a power of two (allowed: 32..4096)"``.
+    keyword : str, optional
+        The keyword argument the message is about; it prefixes the message.
+
+    Examples
+    --------
+    >>> e = InputError("100 is not a power of two", keyword="size")
+    >>> str(e), str(e.for_flag("--size"))
+    ('size: 100 is not a power of two', '--size: 100 is not a power of two')
     """
 
-    def __init__(self, message: str):
-        super().__init__(" ".join(str(message).split()))
+    def __init__(self, message: str, *, keyword: str | None = None):
+        self.keyword = keyword
+        self.detail = " ".join(str(message).split())
+        super().__init__(f"{keyword}: {self.detail}" if keyword else self.detail)
+
+    def for_flag(self, flag: str | None = None) -> "InputError":
+        """The same error naming a command-line flag (default ``--`` + the keyword with dashes)."""
+        if not self.keyword:
+            return self
+        flag = flag or "--" + self.keyword.replace("_", "-")
+        return InputError(f"{flag}: {self.detail}")
 
 
 class MeasurementError(RuntimeError):
@@ -64,7 +88,7 @@ def run_cli(group, prog: str, argv=None) -> int:
     except InputError as exc:
         if debug:
             raise
-        print(f"{prog}: error: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {exc.for_flag(FLAGS.get(exc.keyword))}", file=sys.stderr)
         return EXIT_INPUT
     except MeasurementError as exc:
         if debug:

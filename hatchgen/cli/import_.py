@@ -36,6 +36,8 @@ def format_report(report: dict) -> str:
              f"{report['size']}×{report['size']}"]
     if not report["order_was_monotone"]:
         lines.append("  order: input was not lightest-to-darkest; used " + ", ".join(report["order"]))
+    for item in _scan_lines(report.get("scan") or {}):
+        lines.append(item)
     if report["resampled"]:
         r = report["resampled"]
         lines.append(f"  resampled {r['from'][0]}×{r['from'][1]} -> {r['to'][0]}×{r['to'][1]} ({r['filter']})")
@@ -51,6 +53,23 @@ def format_report(report: dict) -> str:
     for item in report["notes"]:
         lines.append(f"  note: {item}")
     return "\n".join(lines)
+
+
+def _scan_lines(scan: dict) -> list:
+    """One line per scan clean-up step that ran."""
+    lines = []
+    ff, dk, cb = scan.get("flat_field", {}), scan.get("deskew", {}), scan.get("crop_border", {})
+    if "paper_level" in ff:
+        lines.append(f"  flat-field: paper {ff['paper_level']:.3f}, falloff " + " ".join(
+            f"{100 * x:.1f}%" for x in ff["falloff"]) + " (divided out: " + " ".join(
+            "y" if x else "-" for x in ff["flattened"]) + ")")
+    if dk.get("enabled"):
+        o = dk["orientation"]
+        lines.append(f"  deskew: strokes at {o['skew']:+.2f}° (mod 90°, coherence {o['coherence']:.2f}), "
+                     f"rotated {dk['rotation']:+.2f}°")
+    if cb.get("enabled") or any(cb.get("squares", [])):
+        lines.append("  crop: " + " ".join("-" if s is None else f"{s[2]}²@{s[0]},{s[1]}" for s in cb["squares"]))
+    return lines
 
 
 def _check_paths(sources, out_dir: Path, name: str):
@@ -78,13 +97,25 @@ def _check_paths(sources, out_dir: Path, name: str):
               help="Composite each tone under the lighter one so ink never disappears in darker tones.")
 @click.option("--seamless/--no-seamless", default=True, show_default=True,
               help="Make tiles tileable where the seam ratio is above 1.2.")
+@click.option("--flat-field/--no-flat-field", default=True, show_default=True,
+              help="Scans: divide out the paper's brightness field (grey paper, light falloff).")
+@click.option("--deskew/--no-deskew", default=True, show_default=True,
+              help="Scans: rotate the set so its strokes lie on the tile axes (or on --angle).")
+@click.option("--crop-border/--no-crop-border", default=True, show_default=True,
+              help="Scans: crop scan borders (blank frame, black lid strip) to the largest clean square.")
+@click.option("--angle", type=float, default=None,
+              help="Rotate the dominant strokes to this orientation in degrees (-90..90) [default: nearest 45°].")
+@click.option("--crop", "crops", multiple=True, metavar="X,Y,W,H",
+              help="Photos: cut this rectangle from each image first (once for all, or once per image).")
 @click.option("--licence", default=None, help="Licence/provenance note stored in the atlas JSON.")
 @click.option("--out", "out_dir", default="out/atlases", show_default=True, help="Output directory.", callback=nonempty_path)
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
-def import_(sources, name, tones, split, size, targets, contrast_levels, nest, seamless, licence, out_dir, as_json):
+def import_(sources, name, tones, split, size, targets, contrast_levels, nest, seamless, flat_field, deskew,
+            crop_border, angle, crops, licence, out_dir, as_json):
     """Import a hand-drawn tone set (a folder, files, or one strip) as an atlas.
 
-    Orders the images lightest to darkest, calibrates each tone onto its target
+    Cleans up scans (flat-field, deskew, border crop; each step does nothing on
+    a clean set), orders the images lightest to darkest, calibrates each tone onto its target
     darkness with a monotone tone curve, removes wrap-around seams, builds an
     area-filtered mip chain with darkness increasing at every level, and writes
     the same files as `hatchgen atlas`. Nothing is written unless every input is
@@ -95,6 +126,7 @@ def import_(sources, name, tones, split, size, targets, contrast_levels, nest, s
       hatchgen import scans/ --name pencil --size 256
       hatchgen import strip.png --split 6 --name mine --tones 5 --json
       hatchgen import t0.png t1.png t2.png --name three --tones 3 --targets 0.1,0.4,0.7
+      hatchgen import photo0.jpg photo1.jpg --name ph --tones 2 --crop 120,80,900,900
     """
     from hatchgen.handdrawn import import_tones
     from hatchgen.io.png_json import check_name, dumps_json, jsonable, precheck_out_dir, write_atlas
@@ -104,7 +136,8 @@ def import_(sources, name, tones, split, size, targets, contrast_levels, nest, s
     _check_paths(sources, out, name)
     atlas, report = import_tones(list(sources), tones=tones, targets=parse_targets(targets), size=size,
                                  split=split, contrast_levels=contrast_levels, seamless=seamless, nested=nest,
-                                 name=name, licence=licence)
+                                 name=name, licence=licence, flat_field=flat_field, deskew=deskew,
+                                 crop_border=crop_border, angle=angle, crops=list(crops) or None)
     json_path = write_atlas(atlas, out, name=name)
     report = dict(report, json=str(json_path))
     if as_json:

@@ -199,10 +199,10 @@ def split_strip(luminance: np.ndarray, tiles: int, *, name: str = "strip") -> li
     h, w = luminance.shape
     axis, length, word = (1, w, "width") if w >= h else (0, h, "height")
     if tiles < 2:
-        raise InputError(f"--split: {tiles} is too few tiles (allowed: 2 or more)")
+        raise InputError(f"{tiles} is too few tiles (allowed: 2 or more)", keyword="split")
     if length % tiles:
-        raise InputError(f"--split: {tiles} does not divide the {word} {length} of {name} "
-                         f"(allowed: a divisor of {length})")
+        raise InputError(f"{tiles} does not divide the {word} {length} of {name} "
+                         f"(allowed: a divisor of {length})", keyword="split")
     return list(np.split(luminance, tiles, axis=axis))
 
 
@@ -255,7 +255,7 @@ def load_sources(sources, *, split: int | None = None) -> tuple[list[np.ndarray]
             infos.append(info)
     if split is not None:
         if len(arrays) != 1:
-            raise InputError(f"--split: {split} needs exactly one strip image, got {len(arrays)} images")
+            raise InputError(f"{split} needs exactly one strip image, got {len(arrays)} images", keyword="split")
         name = infos[0]["file"]
         tiles = split_strip(arrays[0], int(split), name=infos[0]["path"])
         infos = [dict(infos[0], file=f"{name}#{k}", path=f"{infos[0]['path']}#{k}", size=[t.shape[1], t.shape[0]])
