@@ -71,3 +71,40 @@ def simulate_scan(tile: np.ndarray, *, skew: float = 0.0, falloff: float = 0.0, 
         Image.fromarray(out, mode="L").save(buf, format="JPEG", quality=int(quality))
         out = np.asarray(Image.open(io.BytesIO(buf.getvalue())).convert("L"), dtype=np.uint8)
     return out
+
+
+#: the ranges of :func:`random_case` (the scan clean-up is tested over these)
+RANGES = {"skew": (-3.0, 3.0), "falloff": (0.0, 0.25), "direction": (0.0, 360.0), "paper": (0.75, 1.0),
+          "noise": (0.0, 0.03), "quality": (70, 95)}
+
+
+def random_case(seed: int, *, side: int = 256) -> dict:
+    """Scan parameters drawn uniformly from ``RANGES`` (plus a frame and, every other seed, a lid strip).
+
+    Examples
+    --------
+    >>> c = random_case(3)
+    >>> -3 <= c["skew"] <= 3 and 0 <= c["falloff"] <= 0.25 and 70 <= c["quality"] <= 95
+    True
+    """
+    rng = np.random.default_rng(seed)
+    u = {k: float(rng.uniform(*v)) for k, v in RANGES.items()}
+    u["quality"] = int(round(u["quality"]))
+    u["frame"] = int(rng.integers(side // 16, side // 8))
+    u["lid"] = int(rng.integers(side // 40, side // 20)) if seed % 2 else 0
+    u["seed"] = int(seed)
+    return u
+
+
+def simulate_set(tiles, case: dict) -> list:
+    """One scan per tile with the same scanner settings (``case``), noise seeded per tile.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> scans = simulate_set([np.ones((32, 32))] * 2, {"paper": 0.9, "noise": 0.01, "seed": 1})
+    >>> len(scans), scans[0].dtype.name, bool((scans[0] != scans[1]).any())
+    (2, 'uint8', True)
+    """
+    params = {k: v for k, v in case.items() if k != "seed"}
+    return [simulate_scan(t, seed=int(case.get("seed", 0)) * 1000 + i, **params) for i, t in enumerate(tiles)]

@@ -1,20 +1,21 @@
 """Deskew: the dominant stroke orientation of a tone set, and the rotation that puts it on the tile axes.
 
 Orientation comes from the structure tensor (:func:`skimage.feature.structure_tensor`) of each image,
-smoothed first so noise and the 8×8 JPEG block grid do not vote. Each pixel's anisotropic energy
-(``λ1 − λ2``) votes for its orientation on a circle of *four times* the angle: strokes along 0° and 90°
-(cross-hatching) then vote alike, and the mean vector gives the skew modulo 90°. A second vote on
-*twice* the angle gives the dominant stroke direction modulo 180° (used with an explicit ``angle``).
+smoothed first (σ = 2 px: dotted or halftone strokes merge into lines, noise and the 8×8 JPEG block
+grid fade). Each pixel's anisotropic energy (``λ1 − λ2``), weighted by the ink around it (JPEG blocks
+and noise on bare paper would vote for the scan's own axes), votes for its orientation on a circle of
+*four times* the angle: strokes along 0° and 90° (cross-hatching) then vote alike, and the mean vector
+gives the skew modulo 90°. A second vote on *twice* the angle gives the dominant stroke direction
+modulo 180° (used with an explicit ``angle``).
 
-The estimate is refined by projection profiles: the page is turned by candidate angles around the
-estimate and the one where the row and column sums of darkness are sharpest (highest variance, i.e.
-strokes fall into rows or columns) wins, to a few hundredths of a degree.
+A projection-profile refinement (the angle at which row and column sums of darkness are sharpest) was
+tried and dropped: on JPEG scans the 8×8 block grid pulls it onto the scan's axes (a 0.8° skew read as 0).
 """
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["stroke_orientation", "skew_rotation", "rotate_image", "MIN_SHIFT_PX"]
+__all__ = ["stroke_orientation", "set_orientation", "skew_rotation", "rotate_image", "MIN_SHIFT_PX"]
 
 MIN_SHIFT_PX = 1.0   #: a rotation that moves no point of the tile by this many pixels is skipped
 
@@ -25,7 +26,8 @@ def _votes(image: np.ndarray, valid: np.ndarray | None, sigma: float):
     from skimage.feature import structure_tensor
 
     f = np.asarray(image, dtype=np.float64)
-    arr = structure_tensor(gaussian_filter(f, sigma, mode="nearest"), sigma=2.0 * sigma, order="xy")
+    smooth = gaussian_filter(f, sigma, mode="nearest")
+    arr = structure_tensor(smooth, sigma=2.0 * sigma, order="xy")
     axx, axy, ayy = arr[0], arr[1], arr[2]
     a, b = axx - ayy, 2.0 * axy            # doubled-angle gradient vector (cos 2φ, sin 2φ) × (λ1 − λ2)
     m = np.hypot(a, b)
@@ -37,41 +39,14 @@ def _votes(image: np.ndarray, valid: np.ndarray | None, sigma: float):
     edge = max(2, int(4 * sigma))         # image borders give spurious axis-aligned gradients
     keep = np.zeros(f.shape)
     keep[edge:-edge, edge:-edge] = 1.0
-    w = keep * mask
+    # votes where there is ink: JPEG blocks and noise on bare paper vote for the scan's own axes
+    ink = np.clip(1.0 - gaussian_filter(smooth, 2.0 * sigma, mode="nearest"), 0.0, 1.0)
+    w = keep * mask * ink
     return (float((a * w).sum()), float((b * w).sum()), float((c4 * w).sum()), float((s4 * w).sum()),
             float((m * w).sum()))
 
 
-def _profile_sharpness(image, valid, angle):
-    """Variance of row plus column means of darkness after turning the pixel grid by ``angle`` degrees.
-
-    Pixels are split linearly between the two nearest bins (no aliasing of thin strokes on the bin grid).
-    """
-    dark = 1.0 - np.asarray(image, dtype=np.float64)
-    h, w = dark.shape
-    yy, xx = np.mgrid[0:h, 0:w]
-    cy, cx = (h - 1) / 2.0, (w - 1) / 2.0
-    inside = (yy - cy) ** 2 + (xx - cx) ** 2 <= (0.5 * min(h, w) - 2) ** 2
-    if valid is not None:
-        inside &= valid
-    t = np.radians(angle)
-    yr = (xx - cx) * np.sin(t) + (yy - cy) * np.cos(t)
-    xr = (xx - cx) * np.cos(t) - (yy - cy) * np.sin(t)
-    d = dark[inside]
-    total = 0.0
-    for coord in (yr, xr):
-        pos = coord[inside] - coord[inside].min()
-        i0 = np.floor(pos).astype(np.int64)
-        frac = pos - i0
-        n = int(i0.max()) + 2
-        sums = np.bincount(i0, d * (1 - frac), n) + np.bincount(i0 + 1, d * frac, n)
-        count = np.bincount(i0, 1 - frac, n) + np.bincount(i0 + 1, frac, n)
-        ok = count > 0.5 * count.max()
-        total += float(np.var(sums[ok] / count[ok]))
-    return total
-
-
-def stroke_orientation(images, *, valid=None, sigma: float = 1.0, refine: bool = True) -> dict:
+def stroke_orientation(images, *, valid=None, sigma: float = 2.0) -> dict:
     """Dominant stroke orientation of a set of images (degrees, counter-clockwise from the x axis).
 
     Returns ``{"skew": s, "direction": d, "coherence": c}``: ``s`` in (−45, 45] is the stroke
@@ -82,10 +57,10 @@ def stroke_orientation(images, *, valid=None, sigma: float = 1.0, refine: bool =
     --------
     >>> import numpy as np
     >>> from skimage.transform import rotate
-    >>> img = np.ones((128, 128)); img[::6] = 0.0                    # horizontal strokes
-    >>> o = stroke_orientation([rotate(img, 2.0, order=1, mode="edge")])
-    >>> round(o["skew"], 1), round(o["direction"], 1)
-    (2.0, 2.0)
+    >>> img = np.ones((256, 256)); img[::8] = 0.0; img[1::8] = 0.0     # 2-px horizontal strokes
+    >>> o = stroke_orientation([rotate(img, 2.0, order=1, mode="reflect")])
+    >>> round(o["skew"]), round(o["direction"])
+    (2, 2)
     """
     images = [np.asarray(im, dtype=np.float64) for im in images]
     valid = [None] * len(images) if valid is None else list(valid)
@@ -101,29 +76,47 @@ def stroke_orientation(images, *, valid=None, sigma: float = 1.0, refine: bool =
     coherence = float(np.hypot(c4, s4) / energy)
     # image rows grow downwards: a counter-clockwise angle on screen is a negative one in (x, y=row)
     skew, direction = -skew, -direction
-    if refine and coherence > 0.02:
-        skew = _refine(images, valid, skew)
     direction = skew + 90.0 * np.round((direction - skew) / 90.0)
     direction = float((direction + 90.0) % 180.0 - 90.0)
     return {"skew": round(float(skew), 4), "direction": round(direction, 4), "coherence": round(coherence, 4)}
 
 
-def _refine(images, valid, skew, *, span: float = 1.0, steps: int = 3):
-    """Golden-free grid refinement of the skew by projection-profile sharpness (on ≤ 512² copies)."""
-    from skimage.transform import rescale
+def set_orientation(images, *, valid=None, passes: int = 2) -> dict:
+    """:func:`stroke_orientation` of a set, re-measured on copies turned back by the estimate.
 
+    The pixel grid pulls the structure tensor's reading a few per cent towards the axes (staircase
+    edges of a slanted stroke vote for 0°); measured again on a copy rotated by the first estimate,
+    the residual is small and so is its pull. Copies are at most 512² (order-1 rotation, mask eroded
+    by the fill corners).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skimage.transform import rotate
+    >>> img = np.ones((256, 256)); img[::8] = 0.0; img[1::8] = 0.0     # 2-px horizontal strokes
+    >>> round(set_orientation([rotate(img, 2.0, order=1, mode="reflect")])["skew"], 1)
+    2.0
+    """
+    from skimage.transform import rescale, rotate
+
+    images = [np.asarray(im, dtype=np.float64) for im in images]
+    valid = [None] * len(images) if valid is None else list(valid)
     small = []
     for im, v in zip(images, valid):
         k = max(1, int(np.ceil(max(im.shape) / 512)))
+        v = np.ones(im.shape, bool) if v is None else np.asarray(v, bool)
         small.append((im if k == 1 else rescale(im, 1.0 / k, anti_aliasing=True, order=1),
-                      v if (v is None or k == 1) else rescale(v.astype(float), 1.0 / k, order=0) > 0.5))
-    best, step = skew, span / 4
-    for _ in range(steps):
-        cands = best + step * np.arange(-4, 5)
-        scores = [sum(_profile_sharpness(im, v, c) for im, v in small) for c in cands]
-        best = float(cands[int(np.argmax(scores))])
-        step /= 4
-    return best
+                      v if k == 1 else rescale(v.astype(float), 1.0 / k, order=0) > 0.5))
+    first = stroke_orientation([a for a, _ in small], valid=[b for _, b in small])
+    total = dict(first)
+    for _ in range(max(0, passes - 1)):
+        turn = -total["skew"]
+        rotated = [(rotate(a, turn, order=1, mode="reflect"),
+                    rotate(b.astype(float), turn, order=0, mode="constant", cval=0.0) > 0.5) for a, b in small]
+        again = stroke_orientation([a for a, _ in rotated], valid=[b for _, b in rotated])
+        total["skew"] = round(total["skew"] + again["skew"], 4)
+        total["direction"] = round(float((total["direction"] + again["skew"] + 90.0) % 180.0 - 90.0), 4)
+    return total
 
 
 def skew_rotation(orientation: dict, *, side: int, angle: float | None = None) -> float:

@@ -20,7 +20,7 @@ import numpy as np
 __all__ = ["paper_field", "paper_share", "flatten_set", "FLAT_BELOW", "MIN_PAPER_SHARE"]
 
 FLAT_BELOW = 0.025       #: a field whose relative variation and grey are both below this is left alone
-MIN_PAPER_SHARE = 0.2    #: an image showing less paper than this takes the set's falloff shape
+MIN_PAPER_SHARE = 0.5    #: an image showing less paper than this takes the set's falloff shape
 
 
 def _block_samples(image: np.ndarray, valid: np.ndarray, grid: int, percentile: float):
@@ -93,6 +93,7 @@ def paper_field(image: np.ndarray, *, valid: np.ndarray | None = None, grid: int
     a = _design(cy, cx, degree, f.shape)
     logv = np.log(np.clip(val, 1e-3, None))
     coef = np.zeros(a.shape[1])
+    wt = (val >= np.median(val)).astype(np.float64)      # start from the brighter half (paper, not lid or ink)
     for _ in range(iterations):
         sw = np.sqrt(wt)
         coef = np.linalg.lstsq(a * sw[:, None], logv * sw, rcond=None)[0]
@@ -101,7 +102,9 @@ def paper_field(image: np.ndarray, *, valid: np.ndarray | None = None, grid: int
         wt = np.maximum(wt, 1e-6)
     yy, xx = np.mgrid[0:f.shape[0], 0:f.shape[1]]
     field = np.exp(_design(yy, xx, degree, f.shape) @ coef)
-    return np.clip(field, 1e-3, 1.5)
+    # the surface cannot be brighter than the brightest block nor darker than the darkest trusted one
+    trusted = val[wt > 0.5] if np.any(wt > 0.5) else val
+    return np.clip(field, max(float(trusted.min()) * 0.9, 1e-3), float(val.max()) * 1.02)
 
 
 def paper_share(image: np.ndarray, field: np.ndarray) -> float:
@@ -147,7 +150,9 @@ def flatten_set(images, *, valid=None, min_paper: float = MIN_PAPER_SHARE) -> tu
     shapes = [fd / float(np.percentile(fd, 99)) for fd in fields]
     own = [sh >= min_paper for sh in shares]
     same_size = len({im.shape for im in images}) == 1
-    if same_size and any(own) and not all(own):
+    if not any(own):                                  # no image is mostly paper: trust the one that shows most
+        own = [i == int(np.argmax(shares)) for i in range(len(images))]
+    if same_size and not all(own):
         wts = np.array([sh for sh, o in zip(shares, own) if o])
         logs = np.stack([np.log(s) for s, o in zip(shapes, own) if o])
         common = np.exp(np.tensordot(wts / wts.sum(), logs, axes=1))

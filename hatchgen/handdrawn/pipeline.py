@@ -104,15 +104,31 @@ def order_and_choose(images, infos, targets, notes: list, fixed: list) -> dict:
     return {"darkness": source_dark, "order": order, "monotone": monotone, "picks": picks}
 
 
-def seam_sources(images, picks, seamless: bool) -> tuple[list, list]:
-    """Each picked source made tileable on its own where its seam ratio is above ``SEAM_FIX_ABOVE``."""
-    chosen, rows = [], []
+def seam_sources(images, picks, seamless: bool) -> tuple[list, list, list]:
+    """Each picked source made tileable on its own where its seam ratio is above ``SEAM_FIX_ABOVE``
+    or strokes break at its wrap (a cyclic shift when that is enough, else quilting).
+
+    Returns (tiles, [seam ratio before, fixed] per tone, the quilting cuts of each tone).
+    """
+    from .continuity import stroke_continuity
+
+    chosen, rows, cuts = [], [], []
     for i in picks:
         before = seam_ratio(images[i])
-        did = bool(seamless and before > SEAM_FIX_ABOVE)
-        chosen.append(make_tileable(images[i]) if did else images[i])
+        broken = stroke_continuity(images[i])["worst"] > 1.0
+        did = bool(seamless and (before > SEAM_FIX_ABOVE or broken))
+        tone_cuts = []
+        img = images[i]
+        if did:
+            # a cyclic shift cuts no stroke: it is enough when the wrap is only a busier line
+            dy, dx = quietest_roll(img[None])
+            rolled = np.roll(img, (-dy, -dx), axis=(0, 1))
+            whole = seam_ratio(rolled) <= SEAM_FIX_ABOVE and stroke_continuity(rolled)["worst"] <= 1.0
+            img = rolled if whole else make_tileable(img, cuts=tone_cuts, above=SEAM_FIX_ABOVE)
+        chosen.append(img)
         rows.append([before, did])
-    return chosen, rows
+        cuts.append(tone_cuts)
+    return chosen, rows, cuts
 
 
 def calibrate_all(tiles, targets, nested: bool) -> tuple[list, list]:
@@ -125,53 +141,68 @@ def calibrate_all(tiles, targets, nested: bool) -> tuple[list, list]:
     return done, infos
 
 
-def joint_seam_fix(calibrated, curves, targets, nested: bool) -> tuple[list, list, bool]:
+def joint_seam_fix(calibrated, curves, targets, nested: bool) -> tuple[list, list, bool, list]:
     """One quilting cut for the whole calibrated stack where curves or nesting brought a seam back.
 
     One cut keeps the pixelwise order of the tones; a small curve then puts each mean back on its target.
     A few cut widths are tried; the one with the quietest worst border wins (ties: the first).
+    Returns (tiles, curves, whether a cut was made, the shared cuts).
     """
     side = calibrated[0].shape[0]
-    best = (max(seam_ratio(c) for c in calibrated), calibrated, curves, False)
+    best = (max(seam_ratio(c) for c in calibrated), calibrated, curves, False, [])
     bands = sorted({min(48, max(8, side // 8)), min(max(8, side // 6), side // 4), side // 4})
     for band, feather in [(b, None) for b in bands] + [(b, b / 2 - 1) for b in bands]:
         if best[0] <= SEAM_FIX_ABOVE and feather is not None:
             break
-        stack = make_tileable(np.stack(calibrated), band=band, feather=feather)
+        cand_cuts = []
+        stack = make_tileable(np.stack(calibrated), band=band, feather=feather, cuts=cand_cuts,
+                              above=SEAM_FIX_ABOVE)
         cand, cand_curves = calibrate_all(list(stack), targets, nested)
         worst = max(seam_ratio(c) for c in cand)
         if worst < best[0] - 1e-9:
-            best = (worst, cand, cand_curves, True)
-    _, out, out_curves, joint = best
+            best = (worst, cand, cand_curves, True, cand_cuts)
+    _, out, out_curves, joint, cuts = best
     if joint:
         for c, c0 in zip(out_curves, curves):
             c["darkness_before"] = c0["darkness_before"]
-    return out, out_curves, joint
+    return out, out_curves, joint, cuts
 
 
-def roll_to_quietest(calibrated, fixed: list) -> list:
-    """Shift the stack cyclically so the wrap border lies on its quietest lines, when that helps."""
+def roll_to_quietest(calibrated, fixed: list, cuts: list) -> list:
+    """Shift the stack cyclically so the wrap border lies on its quietest lines, when that helps.
+
+    The cuts (per tone) are shifted with the pixels.
+    """
     worst = max(seam_ratio(c) for c in calibrated)
     dy, dx = quietest_roll(np.stack(calibrated))
     rolled = [np.roll(c, (-dy, -dx), axis=(0, 1)) for c in calibrated]
     if max(seam_ratio(c) for c in rolled) < worst - 1e-9:
         fixed.append(f"shifted all tones by ({dx}, {dy}) px so the wrap border lies on the quietest lines")
+        n = calibrated[0].shape[0]
+        for tone_cuts in cuts:
+            for c in tone_cuts:
+                along, across = (dy, dx) if c["axis"] == "x" else (dx, dy)
+                c["at"] = (np.roll(c["at"], -along) - across) % n
         return rolled
     return calibrated
 
 
-def tileable_stack(chosen, targets, *, nested: bool, seamless: bool, fixed: list, seam_rows: list):
-    """Calibrate the chosen sources and remove the seams calibration brings back; return (tiles, curves)."""
+def tileable_stack(chosen, targets, *, nested: bool, seamless: bool, fixed: list, seam_rows: list, cuts: list):
+    """Calibrate the chosen sources and remove the seams calibration brings back; return (tiles, curves).
+
+    ``cuts`` (the quilting cuts per tone) gets the shared cuts and follows any shift.
+    """
     calibrated, curves = calibrate_all(chosen, targets, nested)
     joint = False
     if seamless and max(seam_ratio(c) for c in calibrated) > SEAM_FIX_ABOVE:
-        calibrated, curves, joint = joint_seam_fix(calibrated, curves, targets, nested)
+        calibrated, curves, joint, shared = joint_seam_fix(calibrated, curves, targets, nested)
         if joint:
-            for row in seam_rows:
+            for row, tone_cuts in zip(seam_rows, cuts):
                 row[1] = True
+                tone_cuts.extend(dict(c) for c in shared)
     if seamless and max(seam_ratio(c) for c in calibrated) > SEAM_FIX_ABOVE:
         # sparse or noisy tiles: the wrap border can still be busier than average
-        calibrated = roll_to_quietest(calibrated, fixed)
+        calibrated = roll_to_quietest(calibrated, fixed, cuts)
     if any(r[1] for r in seam_rows):
         fixed.append("made tileable (seam ratio > %.1f): %s" % (SEAM_FIX_ABOVE, ", ".join(
             f"tone {t}" for t, r in enumerate(seam_rows) if r[1])) + ("; one shared cut after calibration"
@@ -209,15 +240,18 @@ def mip_chain(level0, *, contrast: bool, fixed: list, notes: list) -> tuple:
     return chain
 
 
-def _tone_rows(infos, chosen, targets, dark, curves, seam_rows, level0):
+def _tone_rows(infos, chosen, targets, dark, curves, seam_rows, level0, cuts):
+    from .continuity import stroke_continuity
+
     return [{"tone": t, "source": infos[chosen["picks"][t]]["file"], "target": _r(targets[t]),
              "darkness_before": _r(chosen["darkness"][chosen["picks"][t]]), "darkness_after": _r(dark[t, 0]),
              "curve": curves[t]["curve"], "blur": curves[t]["blur"],
              "seam_ratio_before": _r(seam_rows[t][0], 3), "seam_ratio_after": _r(seam_ratio(level0[t] / 255.0), 3),
-             "seam_fixed": bool(seam_rows[t][1])} for t in range(len(targets))]
+             "seam_fixed": bool(seam_rows[t][1]), "cuts": len(cuts[t]),
+             "stroke_breaks": stroke_continuity(level0[t], cuts[t])["worst"]} for t in range(len(targets))]
 
 
-def build_report(*, name, infos, chosen, targets, side, resampled, scan, curves, seam_rows, level0, chain,
+def build_report(*, name, infos, chosen, targets, side, resampled, scan, curves, seam_rows, cuts, level0, chain,
                  loss_before, fixed, notes) -> dict:
     """The JSON-ready import report."""
     tones = len(targets)
@@ -232,7 +266,7 @@ def build_report(*, name, infos, chosen, targets, side, resampled, scan, curves,
         "resampled": resampled,
         "size": side,
         "targets": [_r(x) for x in targets],
-        "tones": _tone_rows(infos, chosen, targets, dark, curves, seam_rows, level0),
+        "tones": _tone_rows(infos, chosen, targets, dark, curves, seam_rows, level0, cuts),
         "nesting_loss_before": _r(loss_before),
         "nesting_loss_after": _r(nesting_loss([level0[t] / 255.0 for t in range(tones)])),
         "darkness": [[_r(x) for x in row] for row in dark],
@@ -327,10 +361,10 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
         fixed.append(f"resampled {resampled['from'][0]}×{resampled['from'][1]} to {side}×{side} "
                      "(power-of-two square)")
     chosen = order_and_choose(images, infos, targets, notes, fixed)
-    picked, seam_rows = seam_sources(images, chosen["picks"], seamless)
+    picked, seam_rows, cuts = seam_sources(images, chosen["picks"], seamless)
     loss_before = nesting_loss(picked)
     calibrated, curves = tileable_stack(picked, targets, nested=nested, seamless=seamless, fixed=fixed,
-                                        seam_rows=seam_rows)
+                                        seam_rows=seam_rows, cuts=cuts)
     level0 = to_level0(calibrated, targets, [infos[i]["file"] for i in chosen["picks"]])
     chain = mip_chain(level0, contrast=contrast_levels, fixed=fixed, notes=notes)
     params = {"sources": [info["file"] for info in infos],
@@ -342,6 +376,6 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
         params["scan"] = scan
     atlas = Atlas(levels=chain, style="handdrawn", targets=targets, mips="box", seed=0, name=name, params=params)
     report = build_report(name=name, infos=infos, chosen=chosen, targets=targets, side=side, resampled=resampled,
-                          scan=scan, curves=curves, seam_rows=seam_rows, level0=level0, chain=chain,
+                          scan=scan, curves=curves, seam_rows=seam_rows, cuts=cuts, level0=level0, chain=chain,
                           loss_before=loss_before, fixed=fixed, notes=notes)
     return atlas, report

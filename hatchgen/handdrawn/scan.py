@@ -81,16 +81,20 @@ def _borders(images, enabled: bool) -> list:
 
 def _deskew(images, borders, *, angle, enabled: bool) -> tuple[list, list, dict]:
     """Rotate every image by the set's skew correction; return (images, valid masks, report)."""
-    from .deskew import rotate_image, skew_rotation, stroke_orientation
+    from .deskew import rotate_image, set_orientation, skew_rotation
 
     valid = [~b for b in borders]
     if not enabled:
         return list(images), valid, {"enabled": False}
+    from scipy.ndimage import distance_transform_edt
+
     side = min(min(im.shape) for im in images)
-    orient = stroke_orientation(images, valid=valid)
+    # the drawing's own edge (where a border was found) is a straight line at the skew: keep it out
+    inner = [v if v.all() else distance_transform_edt(v) > 8 for v in valid]
+    orient = set_orientation(images, valid=inner)
     rot = skew_rotation(orient, side=side, angle=angle)
     report = {"enabled": True, "orientation": orient, "rotation": rot, "angle": angle,
-              "method": "structure tensor (4θ vote) + projection-profile refinement"}
+              "method": "structure tensor, ink-weighted 4θ vote, re-measured once turned back"}
     if rot == 0.0:
         return list(images), valid, report
     pairs = [rotate_image(im, rot, valid=v) for im, v in zip(images, valid)]
@@ -131,10 +135,10 @@ def clean_scans(images, infos, *, flat_field: bool = True, deskew: bool = True, 
     --------
     >>> import numpy as np
     >>> from hatchgen.handdrawn.degrade import simulate_scan
-    >>> tile = np.ones((96, 96)); tile[::6] = 0.0
+    >>> tile = np.ones((128, 128)); tile[::8] = 0.0; tile[1::8] = 0.0
     >>> scan = simulate_scan(tile, skew=2.0, paper=0.85, frame=8) / 255.0
     >>> out, report, notes = clean_scans([scan, scan], [{"file": "a", "path": "a"}, {"file": "b", "path": "b"}])
-    >>> abs(report["deskew"]["rotation"] + 2.0) < 0.3, report["flat_field"]["flattened"], out[0].shape[0] < 96
+    >>> abs(report["deskew"]["rotation"] + 2.0) < 0.3, report["flat_field"]["flattened"], out[0].shape[0] < 128
     (True, [True, True], True)
     """
     if angle is not None:

@@ -66,19 +66,45 @@ def _closed_min_cut(cost: np.ndarray) -> np.ndarray:
     return path
 
 
-def _fix_vertical_seam(f: np.ndarray, band: int, feather: float) -> np.ndarray:
-    """Remove the seam between the last and the first column of a (T, n, n) stack, one cut for all tones."""
+def _replacement_columns(f: np.ndarray, a: np.ndarray, band: int, keep: int, replacement: str,
+                         count: int = 4) -> list:
+    """Candidate centre columns ``k`` of the band that replaces the one around the wrap, best first.
+
+    ``"quietest"``: the interior column pair (k-1, k) whose columns differ least (the new wrap border is
+    as quiet as the quietest interior line); one candidate. ``"matched"`` (default): the ``k`` whose band
+    best matches the wrap band where the cuts will run (the least squared difference of the best column
+    in each half band, found for every ``k`` at once from column dot products: the shifts at which the
+    tile autocorrelates best along the strokes) plus that pair's own difference, so strokes continue
+    through the cuts and the wrap border stays quiet; ``count`` candidates, at least ``band`` apart.
+    The band ``k-band .. k+band`` never contains the wrap; ties go to the ``k`` nearest the middle.
+    """
     n = f.shape[2]
-    a = np.roll(f, band, axis=2)[:, :, : 2 * band]         # the band around the wrap, seam in the middle
-    # the replacement: the band around an interior column pair (k-1, k), chosen where neighbouring
-    # columns differ least, so the new wrap border is as quiet as the quietest interior line
-    # (the band k-band .. k+band must not contain the wrap itself; ties go to the pair nearest the middle)
     ks = np.arange(band, n - band + 1)
-    pair_cost = np.abs(f[:, :, ks - 1] - f[:, :, ks]).sum(axis=(0, 1)) + 1e-9 * np.abs(ks - n // 2)
-    k = int(ks[np.argmin(pair_cost)])
+    tie = 1e-9 * np.abs(ks - n // 2)
+    if replacement == "quietest":
+        pair_abs = np.abs(f[:, :, ks - 1] - f[:, :, ks]).sum(axis=(0, 1))
+        return [int(ks[np.argmin(pair_abs + tie)])]
+    pair_cost = ((f[:, :, ks - 1] - f[:, :, ks]) ** 2).sum(axis=(0, 1))
+    fa = a.reshape(-1, a.shape[2])                               # (T*rows, 2 band)
+    ff = f.reshape(-1, n)                                       # (T*rows, n)
+    dist = (fa ** 2).sum(0)[:, None] + (ff ** 2).sum(0)[None, :] - 2.0 * fa.T @ ff   # (2 band, n)
+    cols = np.arange(2 * band)
+    err = dist[cols[None, :], (ks[:, None] - band + cols[None, :]) % n]           # (len(ks), 2 band)
+    score = err[:, keep: band - keep].min(axis=1) + err[:, band + keep: 2 * band - keep].min(axis=1)
+    order = np.argsort(score + pair_cost + tie, kind="stable")
+    picked = []
+    for i in order:
+        if all(abs(int(ks[i]) - p) >= band for p in picked):
+            picked.append(int(ks[i]))
+        if len(picked) == count:
+            break
+    return picked
+
+
+def _quilt(f: np.ndarray, a: np.ndarray, k: int, band: int, feather: float, keep: int):
+    """The stack with the wrap band replaced by the band around column ``k``; (stack, (left, right) cuts)."""
     b = np.roll(f, band - k, axis=2)[:, :, : 2 * band]
     cost = ((a - b) ** 2).sum(axis=0)
-    keep = int(np.ceil(feather / 2)) + 1                    # keep the feathered cuts inside each half band
     cost[:, :keep] += 1e6
     cost[:, band - keep: band + keep] += 1e6
     cost[:, 2 * band - keep:] += 1e6
@@ -91,10 +117,80 @@ def _fix_vertical_seam(f: np.ndarray, band: int, feather: float) -> np.ndarray:
     wb = np.minimum(w_left, w_right)[None]
     out = np.roll(f, band, axis=2).copy()
     out[:, :, : 2 * band] = a * (1.0 - wb) + b * wb
-    return np.roll(out, -band, axis=2)
+    n = f.shape[2]
+    return np.roll(out, -band, axis=2), [((p - band) % n).astype(np.int64) for p in (left, right)]
 
 
-def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float | None = None) -> np.ndarray:
+def _candidate_score(f, out, paths, band, feather, seam_bound):
+    """max(worst seam ratio across the left/right border / ``seam_bound``, worst stroke break vs worst line)."""
+    from hatchgen.measure import seam_ratios
+
+    from .continuity import line_break_rates, path_break_rate
+
+    gap = 2 * int(np.ceil(feather / 2)) + 1
+    n = f.shape[2]
+    interior = np.ones(n, bool)
+    interior[np.arange(-band - gap, band + gap + 1) % n] = False
+    worst = 0.0
+    for t in range(f.shape[0]):
+        ref = float(line_break_rates(f[t], gap=gap)[interior].max()) if interior.any() else 0.0
+        for at in paths:
+            value = path_break_rate(out[t], at, gap=gap)
+            worst = max(worst, value / ref if ref > 0 else (0.0 if value == 0 else np.inf))
+    seam = max(seam_ratios(t)[0] for t in out)
+    return max(seam / seam_bound, worst)
+
+
+def _fix_vertical_seam(f: np.ndarray, band: int, feather: float, cuts: list | None = None,
+                       replacement: str = "matched", seam_bound: float = 1.2) -> np.ndarray:
+    """Remove the seam between the last and the first column of a (T, n, n) stack, one cut for all tones.
+
+    With ``"matched"`` replacement each candidate band is quilted and measured (seam ratio against
+    ``seam_bound``, stroke breaks at the cuts against the worst interior line pair,
+    :mod:`.continuity`); the first candidate that passes both wins, else the best score.
+    With ``cuts`` a list, the two cut paths are appended as per-row columns (the first column of the
+    switched-to side) in the tile's own coordinates.
+    """
+    a = np.roll(f, band, axis=2)[:, :, : 2 * band]         # the band around the wrap, seam in the middle
+    keep = int(np.ceil(feather / 2)) + 1                    # keep the feathered cuts inside each half band
+    best = None
+    for k in _replacement_columns(f, a, band, keep, replacement):
+        out, paths = _quilt(f, a, k, band, feather, keep)
+        if replacement == "quietest":
+            best = (0.0, out, paths)
+            break
+        score = _candidate_score(f, out, paths, band, feather, seam_bound)
+        if best is None or score < best[0] - 1e-12:
+            best = (score, out, paths)
+        if score <= 1.0:
+            break
+    if cuts is not None:
+        cuts.extend(best[2])
+    return best[1]
+
+
+def _directions_to_fix(f: np.ndarray, above: float | None) -> tuple[bool, bool]:
+    """(x, y): whether the left/right and top/bottom wrap need a cut.
+
+    Without ``above``: both. With it: where the worst tone's seam ratio exceeds ``above``, or where
+    strokes break at the wrap more than at the worst interior line pair (:mod:`.continuity`).
+    """
+    if above is None:
+        return True, True
+    from hatchgen.measure import seam_ratios
+
+    from .continuity import stroke_continuity
+
+    ratios = np.array([seam_ratios(t)[:2] for t in f]).max(axis=0)
+    breaks = {"x": 0.0, "y": 0.0}
+    for t in f:
+        for row in stroke_continuity(t)["boundaries"]:
+            breaks[row["axis"]] = max(breaks[row["axis"]], row["break_vs_worst_line"])
+    return bool(ratios[0] > above or breaks["x"] > 1.0), bool(ratios[1] > above or breaks["y"] > 1.0)
+
+
+def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float | None = None,
+                  cuts: list | None = None, above: float | None = None, replacement: str = "matched") -> np.ndarray:
     """Remove the wrap-around seams of a (n, n) tile or a (T, n, n) stack by quilting.
 
     Near each wrap border the tile is replaced by a band taken around the
@@ -112,6 +208,15 @@ def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float 
         replaced; default ``n // 8`` clamped to 8..48 (at most ``n // 4``).
     feather : float, optional
         Width in pixels of the cross-fade across each cut; default ``band / 4``.
+    cuts : list, optional
+        When given, one dict per cut is appended: ``{"axis": "x" or "y", "at": positions, "feather": f}``;
+        an ``"x"`` cut runs top to bottom and ``at[r]`` is the first column after it in row ``r``
+        (``"y"``: the first row after it in column ``at[c]``).
+    above : float, optional
+        Only fix a direction whose seam ratio (worst tone) is above this, or whose wrap breaks
+        strokes (:func:`_directions_to_fix`); default: both directions.
+    replacement : {"matched", "quietest"}
+        How the replacement band is chosen (:func:`_replacement_column`).
 
     Examples
     --------
@@ -129,8 +234,16 @@ def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float 
     band = max(4, min(band, n // 4))
     feather = float(feather or band / 4)
     feather = float(np.clip(feather, 1.0, (band - 2) / 2))
-    f = _fix_vertical_seam(f, band, feather)
-    f = np.swapaxes(_fix_vertical_seam(np.swapaxes(f, 1, 2), band, feather), 1, 2)
+    need = _directions_to_fix(f, above)
+    xs, ys = [], []
+    bound = above or 1.2
+    if need[0]:
+        f = _fix_vertical_seam(f, band, feather, xs, replacement, bound)
+    if need[1]:
+        f = np.swapaxes(_fix_vertical_seam(np.swapaxes(f, 1, 2), band, feather, ys, replacement, bound), 1, 2)
+    if cuts is not None:
+        cuts.extend([{"axis": "x", "at": at, "feather": feather} for at in xs]
+                    + [{"axis": "y", "at": at, "feather": feather} for at in ys])
     return f[0] if single else f
 
 
