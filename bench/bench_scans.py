@@ -45,7 +45,7 @@ def run_suite(cases: int, side: int = 256) -> dict:
 
     rows = []
     for name, tiles in source_sets(side).items():
-        clean, _ = import_tones(tiles, tones=5, size=side, name=name)
+        clean, clean_report = import_tones(tiles, tones=5, size=side, name=name)
         for case in [HARDEST] + [random_case(s, side=side) for s in range(cases)]:
             scans = simulate_set(tiles, case)
             t0 = time.perf_counter()
@@ -53,10 +53,11 @@ def run_suite(cases: int, side: int = 256) -> dict:
             seconds = time.perf_counter() - t0
             geometry = dict(case, falloff=0.0, paper=1.0, noise=0.0, quality=None)
             control, _ = import_tones(simulate_set(tiles, geometry), tones=5, size=side, name=name)
-            figures = compare_imports(atlas, report, clean, control)
+            figures = compare_imports(atlas, report, clean, control, clean_report)
             rows.append({"set": name, "case": case, "seconds": round(seconds, 2), **figures})
             print(name, case["seed"], {k: v for k, v in figures.items()}, file=sys.stderr)
-    keys = ["gradient_vs_clean", "gradient_vs_control", "gradient_abs", "darkness_error", "orientation_vs_clean", "breaks_wrap",
+    keys = ["gradient_vs_clean", "gradient_vs_control", "gradient_abs", "darkness_error", "orientation_vs_clean",
+            "deskewed_vs_clean", "breaks_wrap",
             "breaks_cuts", "seam_ratio"]
     worst = {k: max(r[k] for r in rows) for k in keys}
     return {"limits": LIMITS, "worst": worst, "all_ok": all(r["ok"] for r in rows), "rows": rows}

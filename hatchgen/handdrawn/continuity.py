@@ -63,8 +63,13 @@ def line_break_rates(tile, *, axis: str = "x", gap: int = 1) -> np.ndarray:
     """
     ink = _float(tile) < 0.5
     ink = ink if axis == "x" else ink.T
-    n, h = ink.shape[1], (gap - 1) // 2
-    return np.array([_break(ink[:, (k - 1 - h) % n], ink[:, (k + h) % n]) for k in range(n)])
+    h = (gap - 1) // 2
+    left, right = np.roll(ink, 1 + h, axis=1), np.roll(ink, -h, axis=1)    # column k-1-h and k+h at k
+    near_r = right | np.roll(right, 1, axis=0) | np.roll(right, -1, axis=0)
+    near_l = left | np.roll(left, 1, axis=0) | np.roll(left, -1, axis=0)
+    total = left.sum(axis=0) + right.sum(axis=0)
+    stops = (left & ~near_r).sum(axis=0) + (right & ~near_l).sum(axis=0)
+    return np.where(total > 0, stops / np.maximum(total, 1), 0.0)
 
 
 def path_break_rate(tile, at, *, axis: str = "x", gap: int = 1) -> float:

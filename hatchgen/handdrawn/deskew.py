@@ -1,6 +1,6 @@
 """Deskew: the dominant stroke orientation of a tone set, and the rotation that puts it on the tile axes.
 
-Orientation comes from the structure tensor (:func:`skimage.feature.structure_tensor`) of each image,
+Orientation comes from the structure tensor (as :func:`skimage.feature.structure_tensor`) of each image,
 smoothed first (σ = 2 px: dotted or halftone strokes merge into lines, noise and the 8×8 JPEG block
 grid fade). Each pixel's anisotropic energy (``λ1 − λ2``), weighted by the ink around it (JPEG blocks
 and noise on bare paper would vote for the scan's own axes), votes for its orientation on a circle of
@@ -23,12 +23,12 @@ MIN_SHIFT_PX = 1.0   #: a rotation that moves no point of the tile by this many 
 def _votes(image: np.ndarray, valid: np.ndarray | None, sigma: float):
     """Sums of the 2θ and 4θ orientation votes of one image: (c2, s2, c4, s4, energy)."""
     from scipy.ndimage import gaussian_filter
-    from skimage.feature import structure_tensor
 
     f = np.asarray(image, dtype=np.float64)
     smooth = gaussian_filter(f, sigma, mode="nearest")
-    arr = structure_tensor(smooth, sigma=2.0 * sigma, order="xy")
-    axx, axy, ayy = arr[0], arr[1], arr[2]
+    # the structure tensor (as skimage.feature.structure_tensor, without importing scipy.stats)
+    gy, gx = np.gradient(smooth)
+    axx, axy, ayy = (gaussian_filter(g, 2.0 * sigma, mode="nearest") for g in (gx * gx, gx * gy, gy * gy))
     a, b = axx - ayy, 2.0 * axy            # doubled-angle gradient vector (cos 2φ, sin 2φ) × (λ1 − λ2)
     m = np.hypot(a, b)
     if valid is not None:

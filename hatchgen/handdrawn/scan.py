@@ -96,8 +96,11 @@ def _deskew(images, borders, *, angle, enabled: bool) -> tuple[list, list, dict]
     report = {"enabled": True, "orientation": orient, "rotation": rot, "angle": angle,
               "method": "structure tensor, ink-weighted 4θ vote, re-measured once turned back"}
     if rot == 0.0:
+        report["after"] = orient["skew"]
         return list(images), valid, report
     pairs = [rotate_image(im, rot, valid=v) for im, v in zip(images, valid)]
+    inner = [distance_transform_edt(p[1]) > 8 for p in pairs]
+    report["after"] = set_orientation([p[0] for p in pairs], valid=inner)["skew"]
     return [p[0] for p in pairs], [p[1] for p in pairs], report
 
 

@@ -46,9 +46,16 @@ def _orientation(atlas, tones: int = 2) -> float:
     return set_orientation(list(atlas.levels[0][:tones].astype(np.float64) / 255.0))["skew"]
 
 
-def compare_imports(atlas, report, clean_atlas, control_atlas=None) -> dict:
+def _angle_gap(a: float, b: float) -> float:
+    return round(abs((a - b + 45.0) % 90.0 - 45.0), 3)
+
+
+def compare_imports(atlas, report, clean_atlas, control_atlas=None, clean_report=None) -> dict:
     """Figures of a scan import against the clean import; ``ok`` says whether all are inside ``LIMITS``.
 
+    ``orientation_vs_clean`` is read on the lightest tiles of both imports; with ``clean_report``,
+    ``deskewed_vs_clean`` compares the stroke orientation of the sources right after deskew (what
+    the deskew step controls, before crop, resampling, quilting and tone curves re-draw the tiles).
     ``control_atlas``, when given, is the import of the same scan geometry (skew, frame, lid) with no
     photometric damage (white paper, no falloff, no noise, no JPEG): the crop and the cyclic shift
     then take the same part of the drawing, so ``gradient_vs_control`` isolates the light falloff
@@ -67,7 +74,7 @@ def compare_imports(atlas, report, clean_atlas, control_atlas=None) -> dict:
         "gradient_vs_clean": round(float(max(grads)), 4),
         "gradient_abs": round(float(max(np.abs(tile_gradient(t)).max() for t in lv)), 4),
         "darkness_error": round(float(dark.max()), 4),
-        "orientation_vs_clean": round(abs((_orientation(atlas) - _orientation(clean_atlas) + 45.0) % 90.0 - 45.0), 3),
+        "orientation_vs_clean": _angle_gap(_orientation(atlas), _orientation(clean_atlas)),
         "breaks_wrap": round(float(max(wraps)), 3),
         "breaks_cuts": round(float(max(t["stroke_breaks"] for t in report["tones"])), 3),
         "cuts": int(sum(t["cuts"] for t in report["tones"])),
@@ -76,6 +83,9 @@ def compare_imports(atlas, report, clean_atlas, control_atlas=None) -> dict:
         "seam_ratio": round(float(m["seam_ratio"]), 3),
         "rotation": report["scan"]["deskew"].get("rotation", 0.0),
     }
+    if clean_report is not None:
+        figures["deskewed_vs_clean"] = _angle_gap(report["scan"]["deskew"]["after"],
+                                                  clean_report["scan"]["deskew"]["after"])
     if control_atlas is not None:
         figures["gradient_vs_control"] = round(float(max(
             np.abs(np.subtract(tile_gradient(a), tile_gradient(c))).max()
