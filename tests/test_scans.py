@@ -136,7 +136,8 @@ def test_a_photo_crop_and_bad_crops_and_angles(sets):
     photos[1][40:296, 50:306] = sets["pencil"][3]
     atlas, report = import_tones(photos, tones=2, size=256, crops=["50,40,256,256"])
     assert report["scan"]["crop"] == [[50, 40, 256, 256]] and atlas.size == 256
-    for crops, match in [(["1,2,3"], "^crop: '1,2,3' is not a rectangle"), (["0,0,400,100"], "^crop: 0,0,400,100 does not fit"),
+    for crops, match in [(["1,2,3"], "^crop: '1,2,3' is not a rectangle"),
+                         (["0,0,400,100"], "^crop: 0,0,400,100 does not fit"),
                          (["0,0,50,50", "0,0,50,50", "0,0,50,50"], "^crop: 3 rectangles given for 2 images")]:
         with pytest.raises(InputError, match=match):
             import_tones(photos, tones=2, crops=crops)

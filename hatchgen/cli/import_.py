@@ -108,7 +108,8 @@ def _check_paths(sources, out_dir: Path, name: str):
 @click.option("--crop", "crops", multiple=True, metavar="X,Y,W,H",
               help="Photos: cut this rectangle from each image first (once for all, or once per image).")
 @click.option("--licence", default=None, help="Licence/provenance note stored in the atlas JSON.")
-@click.option("--out", "out_dir", default="out/atlases", show_default=True, help="Output directory.", callback=nonempty_path)
+@click.option("--out", "out_dir", default="out/atlases", show_default=True, help="Output directory.",
+              callback=nonempty_path)
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
 def import_(sources, name, tones, split, size, targets, contrast_levels, nest, seamless, flat_field, deskew,
             crop_border, angle, crops, licence, out_dir, as_json):

@@ -136,7 +136,7 @@ def flatten_set(images, *, valid=None, min_paper: float = MIN_PAPER_SHARE) -> tu
     --------
     >>> import numpy as np
     >>> y, x = np.mgrid[0:64, 0:64] / 63.0
-    >>> ink = np.ones((64, 64)); ink[::5] = 0.0
+    >>> ink = np.ones((64, 64)); ink[::10] = 0.0                 # mostly paper: its own falloff shape
     >>> out, rep = flatten_set([0.85 * (1 - 0.15 * y) * ink, np.full((64, 64), 0.85)])
     >>> round(float(np.median(out[0])), 2), round(rep["paper_level"], 2), rep["flattened"]
     (1.0, 0.85, [True, True])
