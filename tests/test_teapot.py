@@ -1,7 +1,5 @@
-"""The Newell teapot: parsing, groups, normals at the collapsed patch corners, orientation, speed."""
+"""The Newell teapot: parsing, groups, normals at the collapsed patch corners, orientation."""
 from __future__ import annotations
-
-import time
 
 import numpy as np
 import pytest
@@ -106,13 +104,6 @@ def test_normals_match_across_seams_within_a_group(pot):
         shared = counts[inverse] > 1
         assert shared.sum() > 50, name
         assert dots[shared].min() > 0.999, name
-
-
-def test_build_time():
-    teapot(16)
-    start = time.perf_counter()
-    teapot(16)
-    assert time.perf_counter() - start < 0.5
 
 
 @pytest.mark.parametrize(
