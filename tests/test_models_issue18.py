@@ -195,6 +195,27 @@ def test_file_normals_are_used_as_they_are(tmp_path):
     assert np.abs(np.abs(mesh.normals) - 1 / np.sqrt(3)).max() < 1e-9
 
 
+def test_normals_computed_ignores_smooth_file_normals(tmp_path, renderer, gl_ctx):
+    """[mesh].normals = "computed": a file whose normals smooth its creases away (one vn per shared vertex,
+    as fandisk.obj of trimesh's test models) is creased like a file without normals."""
+    from test_meshes import CUBE_F, CUBE_V, write_obj
+
+    corner = (np.array(CUBE_V, float) - 0.5) / np.linalg.norm(np.array(CUBE_V, float) - 0.5, axis=1, keepdims=True)
+    path = write_obj(tmp_path / "smooth_cube.obj", CUBE_V, CUBE_F, normals=corner.tolist())
+    mesh = load_mesh(path, normals="computed")
+    assert "ignored the file's normals" in mesh.notes[0]
+    assert np.abs(np.abs(mesh.normals).max(axis=1) - 1.0).max() < 1e-12       # axis-aligned face normals
+    scene = diffuse_scene(**{"mesh.source": str(path), "mesh.normals": "computed"})
+    computed = gray(renderer.render(scene))
+    kept = gray(renderer.render(scene.replace(**{"mesh.normals": "file"})))
+    v, f = shapes.cube()
+    fp, ff, fn = shapes.faceted(v, f)
+    inside = face_interiors(gray(renderer.render(scene, mesh=build_mesh(fp, ff, normals=fn))))
+    assert gradient_magnitude(computed)[inside].mean() <= 2.0 < gradient_magnitude(kept)[inside].mean()
+    with pytest.raises(InputError, match=r"^\[mesh\]\.normals: 'auto' is not a valid choice \(allowed: file, computed\)$"):
+        parse_scene({"mesh": {"normals": "auto"}})
+
+
 def test_uv_seams_and_parts_are_not_merged_and_stay_smooth():
     """A sphere cut in two parts along a meridian seam, each part with its own vertices and uv: no vertex is
     merged (parts and uv intact) and the normals on both sides of the seam agree (smooth across it)."""

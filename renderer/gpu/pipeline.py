@@ -118,10 +118,11 @@ class Renderer:
         """The scene's :class:`renderer.meshes.Mesh` (cached by source and tessellation)."""
         from renderer.meshes import load_mesh
 
-        key = (scene.mesh.source, scene.mesh.tessellation, scene.mesh.crease_angle)
+        key = (scene.mesh.source, scene.mesh.tessellation, scene.mesh.crease_angle, scene.mesh.normals)
         if key not in self._meshes:
             self._meshes[key] = load_mesh(scene.mesh.source, base_dir=scene.base_dir,
-                                          tessellation=scene.mesh.tessellation, crease_angle=scene.mesh.crease_angle)
+                                          tessellation=scene.mesh.tessellation, crease_angle=scene.mesh.crease_angle,
+                                          normals=scene.mesh.normals)
         return self._meshes[key]
 
     def framed(self, scene: Scene, mesh) -> tuple:

@@ -25,7 +25,7 @@ MAX_FILE_BYTES = 512 * 2**20
 MAX_FACES = 20_000_000
 
 
-def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source", crease_angle=None):
+def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source", crease_angle=None, normals="file"):
     """Return the mesh ``source``: "teapot", "sphere", "torus" or a file path.
 
     Parameters
@@ -41,6 +41,8 @@ def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source", 
     crease_angle : float, optional
         Degrees: where a file brings no normals, faces meeting at more than this keep their own normals
         (default :data:`renderer.meshes.normals.CREASE_ANGLE`); normals a file brings are used as they are.
+    normals : {"file", "computed"}
+        ``"computed"`` ignores the normals a file brings (for files whose normals smooth their creases away).
 
     Examples
     --------
@@ -81,7 +83,7 @@ def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source", 
         raise InputError(f"{label}: {str(path)!r} is empty (allowed: a mesh file with faces)")
     if size > MAX_FILE_BYTES:
         raise InputError(f"{label}: {str(path)!r} is {size / 2**20:.0f} MiB (allowed: up to {MAX_FILE_BYTES // 2**20} MiB)")
-    return _load_file(path, label, crease_angle)
+    return _load_file(path, label, crease_angle, normals == "computed")
 
 
 def _check_obj_texcoords(path: Path, where: str) -> None:
@@ -102,7 +104,7 @@ def _check_obj_texcoords(path: Path, where: str) -> None:
         raise InputError(f"{where}: a face references texture coordinate {int(bad[0])} of {count} (allowed: {allowed})")
 
 
-def _load_file(path, label, crease_angle=None):
+def _load_file(path, label, crease_angle=None, ignore_normals=False):
     import trimesh
 
     where = f"{label}: {str(path)!r}"
@@ -144,6 +146,9 @@ def _load_file(path, label, crease_angle=None):
         face_offset += len(part_faces)
 
     normal_data = None
+    ignored = ignore_normals and any(n is not None for n in normals)
+    if ignored:
+        normals = [None] * len(normals)
     if any(n is not None for n in normals):
         normal_data = np.concatenate([np.full((len(p), 3), np.nan) if n is None else n for p, n in zip(positions, normals)])
     uv_data = None
@@ -155,6 +160,8 @@ def _load_file(path, label, crease_angle=None):
         np.concatenate(positions), np.concatenate(faces), normals=normal_data, uv=uv_data, groups=groups, name=path.name,
         crease_angle=crease_angle,
     )
+    if ignored:
+        mesh.notes.insert(0, f"{path.name}: ignored the file's normals ([mesh].normals = \"computed\")")
     if len(parts) > 1:
         mesh.notes.insert(0, f"{path.name}: concatenated {len(parts)} geometries as groups {', '.join(groups)}")
     return mesh

@@ -338,7 +338,7 @@ def _crease_split(positions, normals, valid, uv, faces, crease_angle, name):
     uv = None if uv is None else np.asarray(uv)[source]
     added = len(source) - len(valid)
     what = "no normals in the input" if not valid.any() else f"{int((~valid).sum())} vertices without normals"
-    split = (f"split {added} vertices along {creases} crease edges" if added else "smooth (no vertex split)")
+    split = (f"{creases} crease edges, {added} vertices split there" if creases else "smooth (no edge sharper)")
     return positions[source], normals, uv, faces, (
         f"{name}: {what}, computed vertex normals with creases above {angle:g} degrees "
         f"([mesh].crease_angle): {split}")

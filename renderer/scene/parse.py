@@ -34,7 +34,7 @@ from renderer.scene.checks import _boolean, _choice, _fail, _integer, _number, _
 from renderer.scene.effects import effects
 from renderer.scene.parts import parse_parts, part_data, replace_part
 from renderer.scene.sections import (ATLAS_PRESETS, BUILTIN_MESHES, DIRECTIONS, FILTERS, FRAME_STYLE_KEYS, LIGHTING,
-                                     MIPS, MODES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES, THRESHOLD_CALIBRATIONS,
+                                     MIPS, MODES, NORMAL_SOURCES, OUTLINES, PAPER_TEXTURES, SAMPLES, SHADERS, TEXTURES, THRESHOLD_CALIBRATIONS,
                                      CameraSection, GoochSection, LightSection, MaterialSection, MeshSection,
                                      OutputSection, PartSection, StyleSection)
 from renderer.scene.sections import SECTIONS as _SECTIONS
@@ -169,7 +169,8 @@ def parse_scene(data: dict, *, base_dir: str | Path = ".", resolved: bool = Fals
         if not Path(source).is_file():
             _fail("[mesh].source", source, "does not exist", "an existing mesh file, relative to the scene file")
     mesh = MeshSection(source=source, tessellation=_integer("[mesh].tessellation", m.get("tessellation", d["mesh"].tessellation), 1, 64),
-                       crease_angle=_number("[mesh].crease_angle", m.get("crease_angle", d["mesh"].crease_angle), 0.0, 180.0))
+                       crease_angle=_number("[mesh].crease_angle", m.get("crease_angle", d["mesh"].crease_angle), 0.0, 180.0),
+                       normals=_choice("[mesh].normals", m.get("normals", d["mesh"].normals), NORMAL_SOURCES))
 
     material = MaterialSection(
         **{k: _vector(f"[material].{k}", mat.get(k, getattr(d["material"], k)), 0.0, 16.0)

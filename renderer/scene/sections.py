@@ -18,14 +18,15 @@ from dataclasses import dataclass
 __all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
            "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection", "MaterialSection",
            "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection", "OutputSection",
-           "SECTIONS", "MATERIAL_KEYS"]
+           "SECTIONS", "MATERIAL_KEYS", "NORMAL_SOURCES"]
 
 SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch", "flat")
 MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
 PAPER_TEXTURES = ("none", "grain")
-THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
+THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")
+NORMAL_SOURCES = ("file", "computed")             # [mesh].normals: the file's where it has them / always computed  # threshold mode: fast and fine / tone-exact as drawn
 #: [style] keys that belong to the whole frame, not to one mesh part
 FRAME_STYLE_KEYS = ("outline", "outline_width", "crease_angle", "paper_texture", "paper_strength", "paper_scale")
 LIGHTING = ("vertex", "fragment")
@@ -42,6 +43,7 @@ class MeshSection:
     source: str = "teapot"          # built-in name or a mesh file path (absolute after loading)
     tessellation: int = 12          # teapot / primitive subdivision
     crease_angle: float = 60.0      # degrees [0, 180]: files without normals split vertex normals at sharper edges
+    normals: str = "file"           # file: a file's own normals where it has them | computed: ignore them (crease-aware)
 
 
 @dataclass(frozen=True)
