@@ -165,9 +165,8 @@ def test_penink_hull_and_crease_lines_match_a_model_with_split_normals(renderer,
     creased = renderer.render(scene, mesh=build_mesh(v, f)).astype(int)
     split = renderer.render(scene, mesh=build_mesh(fp, ff, normals=fn)).astype(int)
     smooth = renderer.render(scene, mesh=build_mesh(v, f, crease_angle=180.0)).astype(int)
-    assert np.abs(creased - split).max(axis=2).mean() < 0.5
-    assert (np.abs(creased - split).max(axis=2) > 64).mean() < 0.002
-    assert np.abs(smooth - split).max(axis=2).mean() > 5 * max(np.abs(creased - split).max(axis=2).mean(), 0.1)
+    np.testing.assert_array_equal(creased, split)          # the same frame, outline and crease lines included
+    assert np.abs(smooth - split).max(axis=2).mean() > 5.0  # smooth normals draw another (measured 18.9, 12.5)
 
 
 @pytest.mark.parametrize("name", FLAT_SHAPES)
