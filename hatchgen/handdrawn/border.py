@@ -66,8 +66,17 @@ def border_mask(image: np.ndarray, *, valid: np.ndarray | None = None) -> np.nda
     from scipy.ndimage import gaussian_filter
 
     f = np.asarray(image, dtype=np.float64)
-    h, w = f.shape
     valid = np.ones(f.shape, bool) if valid is None else np.asarray(valid, bool)
+    k = int(np.ceil(max(f.shape) / 640))
+    if k > 1:   # large scans: find the border on a k× smaller copy (block means), then scale the mask up
+        h0, w0 = f.shape
+        hk, wk = -(-h0 // k) * k, -(-w0 // k) * k
+        big = np.pad(f, ((0, hk - h0), (0, wk - w0)), mode="edge")
+        small = big.reshape(hk // k, k, wk // k, k).mean(axis=(1, 3))
+        ok = np.pad(valid, ((0, hk - h0), (0, wk - w0)), mode="edge").reshape(hk // k, k, wk // k, k).all(axis=(1, 3))
+        mask = border_mask(small, valid=ok)
+        return np.repeat(np.repeat(mask, k, axis=0), k, axis=1)[:h0, :w0] | ~valid
+    h, w = f.shape
     dark = 1.0 - gaussian_filter(f, 0.7, mode="nearest")
     ink, paper = (dark > INK_LEVEL) & valid, (dark < PAPER_LEVEL) & valid
     central = np.zeros(f.shape, bool)

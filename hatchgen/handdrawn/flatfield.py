@@ -100,8 +100,12 @@ def paper_field(image: np.ndarray, *, valid: np.ndarray | None = None, grid: int
         resid = logv - a @ coef
         wt = np.where(resid >= -tolerance, 1.0, np.exp(-((resid + tolerance) / tolerance) ** 2))
         wt = np.maximum(wt, 1e-6)
-    yy, xx = np.mgrid[0:f.shape[0], 0:f.shape[1]]
-    field = np.exp(_design(yy, xx, degree, f.shape) @ coef)
+    # evaluated term by term as outer products of a column and a row (no full-size design matrix)
+    h, w = f.shape
+    u = 2.0 * np.arange(w) / max(w - 1, 1) - 1.0
+    v = 2.0 * np.arange(h) / max(h - 1, 1) - 1.0
+    terms = [(a_, b_) for a_ in range(degree + 1) for b_ in range(degree + 1 - a_)]
+    field = np.exp(sum(c * np.outer(v ** b_, u ** a_) for c, (a_, b_) in zip(coef, terms)))
     # the surface cannot be brighter than the brightest block nor darker than the darkest trusted one
     trusted = val[wt > 0.5] if np.any(wt > 0.5) else val
     return np.clip(field, max(float(trusted.min()) * 0.9, 1e-3), float(val.max()) * 1.02)

@@ -79,6 +79,13 @@ def _borders(images, enabled: bool) -> list:
     return [border_mask(im) for im in images]
 
 
+def _shrink(valid: np.ndarray, by: int = 8) -> np.ndarray:
+    """``valid`` less ``by`` pixels next to any invalid pixel (a square minimum filter)."""
+    from scipy.ndimage import minimum_filter
+
+    return minimum_filter(valid.astype(np.uint8), size=2 * by + 1, mode="constant", cval=0) > 0
+
+
 def _deskew(images, borders, *, angle, enabled: bool) -> tuple[list, list, dict]:
     """Rotate every image by the set's skew correction; return (images, valid masks, report)."""
     from .deskew import rotate_image, set_orientation, skew_rotation
@@ -86,11 +93,9 @@ def _deskew(images, borders, *, angle, enabled: bool) -> tuple[list, list, dict]
     valid = [~b for b in borders]
     if not enabled:
         return list(images), valid, {"enabled": False}
-    from scipy.ndimage import distance_transform_edt
-
     side = min(min(im.shape) for im in images)
     # the drawing's own edge (where a border was found) is a straight line at the skew: keep it out
-    inner = [v if v.all() else distance_transform_edt(v) > 8 for v in valid]
+    inner = [v if v.all() else _shrink(v) for v in valid]
     orient = set_orientation(images, valid=inner)
     rot = skew_rotation(orient, side=side, angle=angle)
     report = {"enabled": True, "orientation": orient, "rotation": rot, "angle": angle,
@@ -99,7 +104,7 @@ def _deskew(images, borders, *, angle, enabled: bool) -> tuple[list, list, dict]
         report["after"] = orient["skew"]
         return list(images), valid, report
     pairs = [rotate_image(im, rot, valid=v) for im, v in zip(images, valid)]
-    inner = [distance_transform_edt(p[1]) > 8 for p in pairs]
+    inner = [_shrink(p[1]) for p in pairs]
     report["after"] = set_orientation([p[0] for p in pairs], valid=inner)["skew"]
     return [p[0] for p in pairs], [p[1] for p in pairs], report
 
