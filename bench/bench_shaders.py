@@ -1,7 +1,8 @@
 """Frame time of per-fragment Phong, toon and pen-and-ink (array mode) on the teapot at 1024² (llvmpipe).
 
 Each frame is bounded by ``ctx.finish()``; medians of ``--frames`` frames after
-warm-up; readback (glReadPixels of the resolved frame) timed separately.
+warm-up; readback (glReadPixels of the resolved frame) timed separately; both by
+:mod:`renderer.bench.timing`, the timing helper ``hatchrender bench`` uses.
 Writes ``bench/results/shaders_<date>.md`` and ``.csv`` with the date, the
 GL_RENDERER string and the CPU name, and prints the pen-and-ink / Phong ratio.
 
@@ -14,9 +15,7 @@ import csv
 import datetime as dt
 import io
 import platform
-import statistics
 import sys
-import time
 from pathlib import Path
 
 CONFIGS = [
@@ -54,28 +53,6 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def time_frames(renderer, scenes: list, frames: int, warmup: int = 2) -> list:
-    """Median (draw ms, readback ms) per scene; rounds interleave the scenes so load drift hits all alike."""
-    ctx = renderer.ctx
-    for scene in scenes:
-        for _ in range(warmup):
-            renderer.draw(scene)
-            ctx.finish()
-    draw_ms = [[] for _ in scenes]
-    read_ms = [[] for _ in scenes]
-    for _ in range(frames):
-        for i, scene in enumerate(scenes):
-            t0 = time.perf_counter()
-            fbo = renderer.draw(scene)
-            ctx.finish()
-            t1 = time.perf_counter()
-            fbo.read(components=3, alignment=1)
-            t2 = time.perf_counter()
-            draw_ms[i].append((t1 - t0) * 1e3)
-            read_ms[i].append((t2 - t1) * 1e3)
-    return [(statistics.median(d), statistics.median(r)) for d, r in zip(draw_ms, read_ms)]
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=1024)
@@ -86,31 +63,32 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="bench/results")
     args = ap.parse_args(argv)
 
+    from renderer.bench.timing import gl_frame, time_frames
     from renderer.gpu.pipeline import Renderer
     from renderer.scene import parse_scene
 
-    renderer = Renderer()
-    info = renderer.ctx.info
-    gl_renderer, cpu = info["GL_RENDERER"], cpu_name()
     rows = []
-    for samples in args.samples:
-        base = {"output": {"size": [args.size, args.size], "samples": samples}, "camera": {"r": 3.2},
-                "mesh": {"tessellation": args.tessellation},
-                "style": {"atlas_size": args.atlas_size, "uv_scale": 2.0}}
-        scenes = []
-        for name, shader, extra, *more in CONFIGS:
-            data = {k: dict(v) for k, v in base.items()}
-            data["style"].update(shader=shader, **extra)
-            data.update(*more)
-            scenes.append(parse_scene(data))
-        for (name, shader, *_), (draw, read) in zip(CONFIGS, time_frames(renderer, scenes, args.frames)):
-            rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
-                         "ms": round(draw, 2), "readback_ms": round(read, 2)})
-            print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)
+    with Renderer() as renderer:
+        gl_renderer, cpu = renderer.ctx.info["GL_RENDERER"], cpu_name()
+        for samples in args.samples:
+            base = {"output": {"size": [args.size, args.size], "samples": samples}, "camera": {"r": 3.2},
+                    "mesh": {"tessellation": args.tessellation},
+                    "style": {"atlas_size": args.atlas_size, "uv_scale": 2.0}}
+            scenes = []
+            for name, shader, extra, *more in CONFIGS:
+                data = {k: dict(v) for k, v in base.items()}
+                data["style"].update(shader=shader, **extra)
+                data.update(*more)
+                scenes.append(parse_scene(data))
+            times = time_frames([gl_frame(renderer, s) for s in scenes], frames=args.frames)
+            for (name, shader, *_), t in zip(CONFIGS, times):
+                draw, read = t["ms"], t["readback_ms"]
+                rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
+                             "ms": round(draw, 2), "readback_ms": round(read, 2)})
+                print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)
     for row in rows:
         phong = next(r["ms"] for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
         row["vs_phong"] = round(row["ms"] / phong, 3)
-    renderer.release()
 
     date = dt.date.today().isoformat()
     out = Path(args.out)

@@ -101,11 +101,8 @@ def demo_hashes() -> dict:
 
 
 def all_hashes() -> dict:
-    renderer = _renderer()
-    try:
+    with _renderer() as renderer:
         hashes = {**scene_hashes(renderer), **combination_hashes(renderer), **sweep_hashes(renderer)}
-    finally:
-        renderer.release()
     hashes.update(demo_hashes())
     return hashes
 

@@ -59,9 +59,8 @@ def live_moderngl_objects() -> int:
 
 
 def renderer_objects(renderer) -> int:
-    """Resources the Renderer caches (programs, buffers, VAOs, textures, framebuffers)."""
-    return sum(len(getattr(renderer, name)) for name in ("_programs", "_buffers", "_vaos", "_textures",
-                                                         "_framebuffers"))
+    """GL objects the Renderer holds (programs, buffers, VAOs, textures, framebuffers: ``Renderer.stats()``)."""
+    return sum(renderer.stats().values())
 
 
 def probe_names(ctx) -> tuple:
@@ -90,11 +89,10 @@ def turntable(*, frames=1000, size=128, shader="penink", every=25, warmup=0.1, p
 
     scene = load_scene(None, overrides={"output.size": [size, size], "style.shader": shader,
                                         "style.atlas_size": 256})
-    renderer = Renderer()
     samples = []
     t0 = time.perf_counter()
     checksum = 0
-    try:
+    with Renderer() as renderer:
         for i in range(frames):
             frame = renderer.render(scene.replace(**{"camera.phi": 2 * math.pi * i / frames}))
             checksum = (checksum + int(frame[::16, ::16].sum())) % 2**32
@@ -105,8 +103,6 @@ def turntable(*, frames=1000, size=128, shader="penink", every=25, warmup=0.1, p
                                 "t": time.perf_counter() - t0})
                 if progress:
                     progress(samples[-1])
-    finally:
-        renderer.release()
     return _summary(samples, warmup, frames, extra={"checksum": checksum, "ms_per_frame":
                                                     1e3 * samples[-1]["t"] / frames})
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hatchgen.pixels import block_mean
+
 __all__ = ["box_chain", "box_halve"]
 
 
@@ -22,7 +24,7 @@ def box_halve(tiles: np.ndarray) -> np.ndarray:
     t, n, _ = tiles.shape
     if n == 1:
         return tiles.copy()
-    acc = tiles.reshape(t, n // 2, 2, n // 2, 2).astype(np.float64).mean(axis=(2, 4))
+    acc = block_mean(tiles, 2, axes=(1, 2))
     return np.clip(np.rint(acc), 0, 255).astype(np.uint8)
 
 

@@ -62,13 +62,9 @@ def cache_root(cache_dir=None) -> Path:
 
 
 def _version() -> str:
-    try:
-        import importlib
+    from hatchgen import tam
 
-        tam = importlib.import_module("hatchgen.tam")
-        return f"{GENERATOR_VERSION}/tam-{getattr(tam, 'GENERATOR_VERSION', '0')}"
-    except ImportError:
-        return f"{GENERATOR_VERSION}/tam-missing"
+    return f"{GENERATOR_VERSION}/tam-{getattr(tam, 'GENERATOR_VERSION', '0')}"
 
 
 def _digest(params: dict) -> str:

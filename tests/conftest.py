@@ -43,6 +43,5 @@ def renderer(gl_session):
     """A Renderer on the suite's one context, per test module (its caches are released after the module)."""
     from renderer.gpu.pipeline import Renderer
 
-    r = Renderer(gl_session)
-    yield r
-    r.release()
+    with Renderer(gl_session) as r:
+        yield r

@@ -74,9 +74,9 @@ def test_parts_draw_their_own_style_in_one_frame(renderer, gl_ctx):
     # the lid is on top: red ink above the (black) body ink
     assert np.flatnonzero(red.any(axis=1)).mean() < np.flatnonzero(black.any(axis=1)).mean()
     # same features -> same program (ink is a uniform): one program serves all parts
-    n = len(renderer._programs)
+    n = renderer.stats()["programs"]
     renderer.render(s)
-    assert len(renderer._programs) == n
+    assert renderer.stats()["programs"] == n
 
 
 def test_parts_with_other_atlas_generate_only_that_atlas(renderer, gl_ctx):
@@ -161,10 +161,16 @@ def test_outline_keeps_tone_monotone_and_draws_edges(renderer, gl_ctx, outline):
     assert (image[far] == 255).all()
 
 
-def test_outline_passes_exist_only_when_asked(renderer, gl_ctx):
-    renderer._textures.pop(("passes",), None)
-    renderer.render(scene(**{"style.outline": "ramp"}))
-    assert ("passes",) not in renderer._textures
+def test_outline_passes_exist_only_when_asked(gl_ctx):
+    from renderer.gpu.pipeline import Renderer
+
+    with Renderer(gl_ctx) as fresh:
+        fresh.render(scene(**{"style.outline": "ramp"}))
+        ramp = fresh.stats()
+        assert (ramp["programs"], ramp["vertex_arrays"], ramp["buffers"]) == (1, 1, 2), ramp  # no pass objects
+        fresh.render(scene(**{"style.outline": "hull"}))
+        hull = fresh.stats()  # its own program (no edge ramp) + the hull and crease-line programs and buffers
+        assert hull["programs"] == ramp["programs"] + 3 and hull["buffers"] > ramp["buffers"], hull
     assert "SILHOUETTES" not in effects(scene(**{"style.outline": "hull"}))
     assert not {"OUTLINE_HULL", "SILHOUETTES"} & effects(scene(**{"style.outline": "hull", "style.silhouettes": False}))
 

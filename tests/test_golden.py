@@ -53,9 +53,8 @@ def renderer(gl_session):
         pytest.skip(f"goldens are llvmpipe images; this GL is {gl_session.info['GL_RENDERER']!r}")
     from renderer.gpu.pipeline import Renderer
 
-    r = Renderer(gl_session)
-    yield r
-    r.release()
+    with Renderer(gl_session) as r:
+        yield r
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

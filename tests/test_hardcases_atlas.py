@@ -27,9 +27,8 @@ INDEX_EPS = 1e-5
 def gl(gl_session):
     from renderer.gpu.pipeline import Renderer
 
-    r = Renderer(gl_session)
-    yield Checked(r)
-    r.release()
+    with Renderer(gl_session) as r:
+        yield Checked(r)
 
 
 def nearest_texels(level, uv):

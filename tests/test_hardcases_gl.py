@@ -102,9 +102,8 @@ class Checked:
 def gl(gl_session):
     from renderer.gpu.pipeline import Renderer
 
-    r = Renderer(gl_session)
-    yield Checked(r)
-    r.release()
+    with Renderer(gl_session) as r:
+        yield Checked(r)
 
 
 def assert_basic_matches(image, g, expected, tol=COLOUR_TOL):
@@ -364,10 +363,10 @@ def test_nan_and_inf_vertices_rejected_before_drawing(gl, gl_ctx, tmp_path):
         path = tmp_path / f"{bad}.obj"
         path.write_text(f"v 0 0 0\nv 1 0 0\nv 0 1 {bad}\nv 1 1 0\nf 1 2 3\nf 2 4 1\n")
         s = scene(**{"mesh.source": str(path)})
-        before = len(gl.r._buffers)
+        before = gl.r.stats()
         with pytest.raises(InputError, match="NaN or inf"):
             gl.r.render(s)
-        assert len(gl.r._buffers) == before
+        assert gl.r.stats() == before
 
 
 # -- case 5: lighting exactly on a band threshold -----------------------------------------------------------
@@ -646,13 +645,10 @@ def test_two_million_triangles_render_once():
     big = Mesh(np.vstack([mesh.positions, mesh.positions * 0.5]), np.vstack([mesh.normals, mesh.normals]),
                np.vstack([mesh.uv, mesh.uv]), np.vstack([mesh.faces, mesh.faces + len(mesh.positions)]))
     assert big.n_faces >= 2_000_000
-    r = Renderer()
-    try:
+    with Renderer() as r:
         start = time.perf_counter()
         s = scene(**{"output.size": [64, 64]})
         image, g, want = Checked(r).frame(s, mesh=big)
         elapsed = time.perf_counter() - start
         assert_basic_matches(image, g, want)
         assert elapsed < 20.0, elapsed
-    finally:
-        r.release()

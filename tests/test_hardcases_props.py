@@ -23,9 +23,8 @@ from test_hardcases_gl import COLOUR_TOL, Checked, flat_tone_atlas, reference_ve
 def gl(gl_session):
     from renderer.gpu.pipeline import Renderer
 
-    r = Renderer(gl_session)
-    yield Checked(r)
-    r.release()
+    with Renderer(gl_session) as r:
+        yield Checked(r)
 
 
 angle = st.floats(-10.0, 10.0)

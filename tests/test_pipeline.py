@@ -179,9 +179,9 @@ def test_renders_are_deterministic_and_programs_cached(renderer, gl_ctx):
     s = scene(**{"style.shader": "penink"})
     atlas = synthetic_atlas()
     a = renderer.render(s, atlas=atlas)
-    n_programs = len(renderer._programs)
+    held = renderer.stats()
     b = renderer.render(s, atlas=atlas)
-    assert np.array_equal(a, b) and len(renderer._programs) == n_programs
+    assert np.array_equal(a, b) and renderer.stats() == held
 
 
 def test_only_used_ramps_and_atlases_are_generated(gl_ctx, tmp_path, monkeypatch):
@@ -190,18 +190,17 @@ def test_only_used_ramps_and_atlases_are_generated(gl_ctx, tmp_path, monkeypatch
     monkeypatch.setenv("HATCHGEN_CACHE", str(tmp_path / "cache"))  # empty cache: every use is a miss
     from renderer.gpu.pipeline import Renderer
 
-    renderer = Renderer(gl_ctx)  # nothing cached in memory either
-    start = len(presets.GENERATED)
-    renderer.render(scene(**{"style.shader": "basic", "style.atlas": "stipple", "style.atlas_size": 32}))
-    assert presets.GENERATED[start:] == []  # basic samples no atlas and no ramp
-    renderer.render(scene(**{"style.shader": "toon", "style.highlights": False, "style.silhouettes": False,
-                             "style.ramp_width": 33, "style.atlas": "stipple", "style.atlas_size": 32}))
-    made = presets.GENERATED[start:]
-    assert [k.split("-")[1] for k in made] == ["diffuse"], made  # no specular, no edge ramp, no atlas
-    renderer.render(scene(**{"style.shader": "penink", "style.highlights": False, "style.silhouettes": False,
-                             "style.atlas": "stipple", "style.atlas_size": 32}))
-    made = presets.GENERATED[start + 1:]
-    renderer.release()
+    with Renderer(gl_ctx) as renderer:  # nothing cached in memory either
+        start = len(presets.GENERATED)
+        renderer.render(scene(**{"style.shader": "basic", "style.atlas": "stipple", "style.atlas_size": 32}))
+        assert presets.GENERATED[start:] == []  # basic samples no atlas and no ramp
+        renderer.render(scene(**{"style.shader": "toon", "style.highlights": False, "style.silhouettes": False,
+                                 "style.ramp_width": 33, "style.atlas": "stipple", "style.atlas_size": 32}))
+        made = presets.GENERATED[start:]
+        assert [k.split("-")[1] for k in made] == ["diffuse"], made  # no specular, no edge ramp, no atlas
+        renderer.render(scene(**{"style.shader": "penink", "style.highlights": False, "style.silhouettes": False,
+                                 "style.atlas": "stipple", "style.atlas_size": 32}))
+        made = presets.GENERATED[start + 1:]
     assert len(made) == 1 and made[0].startswith("atlas-stipple-32"), made
 
 

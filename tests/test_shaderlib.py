@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import itertools
+import re
 
 import pytest
 
@@ -115,7 +116,7 @@ def test_features_declared_once_with_kinds():
 PROGRAMS = {
     "basic.frag": ["SHADER_BASIC"], "toon.frag": ["SHADER_TOON"],
     "penink.frag": ["SHADER_PENINK", "MODE_ARRAY"], "penink_seed": ["SHADER_PENINK", "MODE_SEED"],
-    "textured.frag": ["SHADER_TEXTURED"], "wireframe.frag": ["SHADER_WIREFRAME"],
+    "textured.frag": ["SHADER_TEXTURED"], "ink.frag": ["SHADER_WIREFRAME"],
     "gbuffer.frag": ["SHADER_GBUFFER", "FRAGMENT_LIGHTING"],
 }
 
@@ -130,7 +131,7 @@ def test_every_feature_combination_compiles(gl_ctx):
             optional.append("BLEND")
         if stage == "textured.frag":
             optional = ["CHECKER"]
-        if stage == "wireframe.frag":
+        if stage == "ink.frag":
             optional = []
         for bits in itertools.product([False, True], repeat=len(optional)):
             defines = {f: True for f in fixed} | {f: True for f, b in zip(optional, bits) if b}
@@ -140,3 +141,14 @@ def test_every_feature_combination_compiles(gl_ctx):
             prog.release()
             count += 1
     assert count >= 40
+
+
+def test_the_shader_readme_lists_every_stage_file_and_chunk():
+    from renderer.gpu.shaderlib import SHADER_DIR
+
+    text = (SHADER_DIR / "README.md").read_text()
+    stages = sorted(p.name for p in SHADER_DIR.iterdir() if p.suffix in (".vert", ".frag", ".geom"))
+    chunks = sorted(p.stem for p in (SHADER_DIR / "chunks").glob("*.glsl"))
+    assert len(stages) >= 10 and len(chunks) >= 10
+    missing = [s for s in stages if s not in text] + [c for c in chunks if not re.search(rf"\b{c}\b", text)]
+    assert not missing, f"shaders/README.md does not list {missing}"

@@ -161,7 +161,6 @@ def test_switching_styles_generates_only_what_each_style_needs(gl_ctx, tmp_path,
     monkeypatch.setenv("HATCHGEN_CACHE", str(tmp_path / "cache"))  # empty cache: every use is a miss
     scene = parse_scene({"output": {"size": [24, 24], "samples": 0}, "style": {"atlas_size": 32}})
     state, _ = ViewerState(scene).on_key("b")
-    renderer = Renderer(gl_ctx)
     session_start = len(presets.GENERATED)
 
     def press(key):
@@ -171,7 +170,7 @@ def test_switching_styles_generates_only_what_each_style_needs(gl_ctx, tmp_path,
         renderer.render(state.scene)
         return [k.rsplit("-", 1)[0] for k in presets.GENERATED[before:]]  # drop the hash
 
-    try:
+    with Renderer(gl_ctx) as renderer:
         before = len(presets.GENERATED)
         renderer.render(state.scene)
         assert presets.GENERATED[before:] == []                       # basic: no textures
@@ -184,13 +183,8 @@ def test_switching_styles_generates_only_what_each_style_needs(gl_ctx, tmp_path,
         assert press("u") == []                                       # in the Renderer already
         assert press("f") == []                                       # textured: the bricks strip
         assert press("m") == []                                       # seed mode: the same atlas as a strip
-    finally:
-        renderer.release()
-    fresh = Renderer(gl_ctx)
-    try:
+    with Renderer(gl_ctx) as fresh:
         before = len(presets.GENERATED)
         fresh.render(state.scene.replace(**{"style.shader": "penink", "style.atlas": "bricks"}))
         assert presets.GENERATED[before:] == []                       # a new Renderer finds it on disk
-    finally:
-        fresh.release()
     assert not any("stipple" in k for k in presets.GENERATED[session_start:])

@@ -138,9 +138,8 @@ def _load(path) -> np.ndarray:
 def offscreen(gl_session):
     from renderer.gpu.pipeline import Renderer
 
-    renderer = Renderer(gl_session)  # the suite's one context: a second one would steal "current"
-    yield renderer
-    renderer.release()
+    with Renderer(gl_session) as renderer:  # the suite's one context: a second one would steal "current"
+        yield renderer
 
 
 @pytest.mark.slow

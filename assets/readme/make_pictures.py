@@ -49,8 +49,7 @@ def main() -> int:
             names.append(f"{mips} level {level} ({tile.shape[0]} px)")
     save("mips.png", contact_sheet(cells, names, columns=4, pad=6))
 
-    renderer = Renderer()
-    try:
+    with Renderer() as renderer:
         # 3. the seed's modes on the teapot
         base = load_scene(SCENES / "teapot_penink.toml", overrides={"output.size": [320, 320], "camera.r": 2.6})
         shots = [("basic (fragment)", {"style.shader": "basic"}), ("toon", {"style.shader": "toon"}),
@@ -73,8 +72,6 @@ def main() -> int:
         frames = [renderer.render(load_scene(SCENES / f"{f}.toml", overrides={"output.size": [320, 320], "camera.r": 2.6}))
                   for f in feats]
         save("features.png", contact_sheet(frames, [f.replace("_", " ") for f in feats], columns=4, pad=6))
-    finally:
-        renderer.release()
 
     # 6. rendered tone curve on the lit sphere (the same as `hatchrender tone-curve --atlas comic`)
     from renderer.cli import main as hatchrender

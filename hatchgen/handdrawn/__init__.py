@@ -46,10 +46,8 @@ def default_targets(tones: int) -> tuple:
     >>> len(t), t[0] < 0.1, t[-1] > 0.7, all(a < b for a, b in zip(t, t[1:]))
     (5, True, True, True)
     """
-    try:
-        from hatchgen.tam import default_targets as tam_targets
-    except ImportError:
-        return tuple(float(x) for x in np.round(np.linspace(0.04, 0.78, tones), 6))
+    from hatchgen.tam import default_targets as tam_targets
+
     return tuple(float(x) for x in tam_targets(tones))
 
 

@@ -8,8 +8,8 @@ Accepted: any single-frame image Pillow reads, in modes ``1``, ``L``, ``LA``,
 ``P`` (with or without transparency), ``PA``, ``RGB``, ``RGBA``, ``CMYK``,
 ``YCbCr``, ``I;16`` (and its byte orders), ``I`` (read as 16-bit data, the way
 Pillow opens 16-bit PNG and TIFF files) and ``F`` (read as 0..1, or 0..255 when
-its maximum exceeds 1). Alpha is composited over white paper. Luminance uses the
-ITU-R 601 weights Pillow's own ``L`` conversion uses. Animated images (more than
+its maximum exceeds 1). Alpha is composited over white paper. Colour is read as
+:func:`hatchgen.pixels.brightness` (Rec. 709 luma; gray images are unaffected). Animated images (more than
 one frame) are refused: which frame is "the" tone is a guess this tool does not
 make.
 """
@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from hatchgen.errors import InputError
+from hatchgen.pixels import brightness
 
 __all__ = ["IMAGE_SUFFIXES", "MAX_PIXELS", "MIN_SIDE", "MAX_ASPECT", "natural_key", "list_sources",
            "to_luminance", "read_image", "split_strip", "load_sources"]
@@ -31,9 +32,6 @@ IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".gif", ".we
 MAX_PIXELS = 64 * 1024 * 1024  #: largest source image, in pixels (decompression-bomb guard)
 MIN_SIDE = 8                   #: shortest side of one tone tile, in pixels
 MAX_ASPECT = 8.0               #: longest / shortest side of one tone tile
-
-_LUMA = np.array([0.299, 0.587, 0.114])
-
 
 def natural_key(name: str):
     """Sort key that orders ``tone2`` before ``tone10``.
@@ -116,10 +114,10 @@ def to_luminance(image) -> np.ndarray:
         value, alpha = arr[..., 0], arr[..., 1]
     elif mode == "RGBA":
         arr = np.asarray(image, dtype=np.float64) / 255.0
-        value, alpha = arr[..., :3] @ _LUMA, arr[..., 3]
+        value, alpha = brightness(arr[..., :3]), arr[..., 3]
     else:  # RGB, CMYK, YCbCr, LAB, HSV, ...
         arr = np.asarray(image.convert("RGB"), dtype=np.float64) / 255.0
-        value = arr @ _LUMA
+        value = brightness(arr)
     if alpha is not None:
         value = value * alpha + (1.0 - alpha)
     return np.clip(value, 0.0, 1.0)

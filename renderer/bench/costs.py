@@ -8,7 +8,8 @@ import time
 
 import numpy as np
 
-from renderer.bench.sweep import base_scene, config_name, flat_draw, gl_frame, time_frames
+from renderer.bench.sweep import base_scene, config_name, flat_draw
+from renderer.bench.timing import gl_frame, time_frames
 
 __all__ = ["triangle_scaling", "pixel_scaling", "effect_scenes", "effect_cost", "headline", "peer_frame", "peer_ms"]
 
@@ -26,13 +27,7 @@ def triangle_scaling(renderer, scene, *, segments=(32, 56, 100, 178, 316, 562, 1
     rows = [{"section": "triangles", "x": int(m.faces.shape[0]), "config": config_name(scene), **t}
             for m, t in zip(meshes, times)]
     for m in meshes:  # drop the big buffers now
-        key = id(m)
-        if key in renderer._buffers:
-            _, vbo, ibo, _ = renderer._buffers.pop(key)
-            for vk in [k for k in renderer._vaos if k[0] == key]:
-                renderer._vaos.pop(vk).release()
-            vbo.release()
-            ibo.release()
+        renderer.forget(m)
     return rows
 
 
@@ -112,12 +107,13 @@ def peer_frame(scene, *, mesh):
 
 _PEER_SCRIPT = """
 import json, sys
-from renderer.bench import sweep as rb
 from renderer.bench.costs import peer_frame
+from renderer.bench.sweep import base_scene
+from renderer.bench.timing import time_frames
 from renderer.meshes import load_mesh
-scene = rb.base_scene(size=(int(sys.argv[1]), int(sys.argv[2])), samples=4)
+scene = base_scene(size=(int(sys.argv[1]), int(sys.argv[2])), samples=4)
 frame, release = peer_frame(scene, mesh=load_mesh(scene.mesh.source, tessellation=scene.mesh.tessellation))
-t = rb.time_frames([frame], frames=int(sys.argv[3]))[0]
+t = time_frames([frame], frames=int(sys.argv[3]))[0]
 import pyrender
 print(json.dumps({"ms": t["ms"], "version": getattr(pyrender, "__version__", "?")}))
 release()

@@ -41,14 +41,14 @@ Examples
 from __future__ import annotations
 
 import functools
-import statistics
-import time
 
 import numpy as np
 
+from renderer.bench.timing import gl_frame, time_frames
+
 __all__ = ["SUPERSAMPLE", "MAX_TRUTH_SIDE", "DEGREES_PER_FRAME", "COLUMNS", "base_scene", "config_name",
            "truth_scene", "truth_factor", "area_downsample", "coverage", "image_error", "reference_error",
-           "Truths", "gl_frame", "flat_draw", "time_frames", "sweep_scenes", "run_sweep"]
+           "Truths", "flat_draw", "sweep_scenes", "run_sweep"]
 
 SUPERSAMPLE = 4
 MAX_TRUTH_SIDE = 8192
@@ -117,10 +117,10 @@ def truth_scene(scene, *, factor=None):
 
 def area_downsample(image, factor: int) -> np.ndarray:
     """Box mean over ``factor`` x ``factor`` blocks of an (H, W, C) uint8 image: float32 in [0, 1]."""
-    a = np.asarray(image)
-    h, w = a.shape[0] // factor, a.shape[1] // factor
-    blocks = a[:h * factor, :w * factor].reshape(h, factor, w, factor, -1)
-    return (blocks.sum(axis=(1, 3), dtype=np.uint32) / np.float32(255 * factor * factor)).astype(np.float32)
+    from hatchgen.pixels import block_sum
+
+    sums = block_sum(image, factor, dtype=np.uint32)
+    return (sums / np.float32(255 * factor * factor)).astype(np.float32)
 
 
 def coverage(mask, *, dilate: int = 1) -> np.ndarray:
@@ -209,59 +209,6 @@ def flat_draw(renderer, scene, *, mesh=None):
 def _flat_scene(scene):
     """The flat-colour twin of ``scene`` (cached: timing loops must not pay for scene validation)."""
     return scene.replace(**{"style.shader": "flat"})
-
-
-def gl_frame(renderer, scene, *, mesh=None, draw=None):
-    """A callable timing one frame: ``() -> (draw ms, readback ms, gpu ms or None)``.
-
-    ``draw`` defaults to ``renderer.draw``; pass :func:`flat_draw` for the floor.
-    """
-    from renderer.gpu.pipeline import _make_current
-
-    draw = draw or (lambda s, mesh=None: renderer.draw(s, mesh=mesh))
-    ctx, state = renderer.ctx, {}
-    if any(cpu in ctx.info["GL_RENDERER"].lower() for cpu in ("llvmpipe", "softpipe", "swrast")):
-        state["query"] = None  # a CPU rasterizer's timer query does not time the deferred rasterization
-
-    def frame():
-        _make_current(ctx)
-        if "query" not in state:
-            try:
-                state["query"] = ctx.query(time=True)
-            except Exception:  # noqa: BLE001 - a driver without timer queries
-                state["query"] = None
-        q = state["query"]
-        t0 = time.perf_counter()
-        if q is not None:
-            with q:
-                fbo = draw(scene, mesh=mesh)
-        else:
-            fbo = draw(scene, mesh=mesh)
-        ctx.finish()
-        t1 = time.perf_counter()
-        fbo.read(viewport=(0, 0) + tuple(scene.output.size), components=3, alignment=1)
-        t2 = time.perf_counter()
-        gpu = q.elapsed / 1e6 if q is not None else None
-        return (t1 - t0) * 1e3, (t2 - t1) * 1e3, gpu
-
-    return frame
-
-
-def time_frames(frame_fns, *, frames: int, warmup: int = 2) -> list:
-    """Medians ``{"ms", "readback_ms", "gpu_ms"}`` per callable; each round times every callable once in turn."""
-    for fn in frame_fns:
-        for _ in range(warmup):
-            fn()
-    samples = [[] for _ in frame_fns]
-    for _ in range(frames):
-        for i, fn in enumerate(frame_fns):
-            samples[i].append(fn())
-    out = []
-    for s in samples:
-        cols = list(zip(*s))
-        out.append({k: None if any(x is None for x in v) else statistics.median(v)
-                    for k, v in zip(("ms", "readback_ms", "gpu_ms"), cols)})
-    return out
 
 
 def sweep_scenes(*, quick: bool, size=None) -> list:

@@ -31,8 +31,7 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
     from renderer.bench import costs as rc
     from renderer.gpu.pipeline import Renderer
 
-    renderer = Renderer()
-    try:
+    with Renderer() as renderer:
         info = machine_info(gl_renderer=renderer.ctx.info["GL_RENDERER"])
         frames = frames or (5 if quick else 9)
         log(f"{info['renderer']} | CPU {info['cpu']} | GPU {info['gpu']}")
@@ -56,8 +55,6 @@ def run_bench(*, quick: bool, headline_size=(1024, 1024), peer: bool = True, fra
             out.update(scaling=tri + pix, exponents=exps,
                        effects=rc.effect_cost(renderer, rb.base_scene(size=1024, samples=4), frames=frames))
         return out
-    finally:
-        renderer.release()
 
 
 def write_results(result: dict, out_dir, *, name: str) -> list:

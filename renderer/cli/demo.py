@@ -51,7 +51,7 @@ def main(argv=None) -> int:
     except InputError as exc:
         print(f"demo: error: {exc}", file=sys.stderr)
         return 2
-    try:
+    with renderer:
         for stem, changes in SHOTS.items():
             scene = base.replace(**changes)
             path = write_png(out / f"teapot_{stem}.png", renderer.render(scene))
@@ -65,8 +65,6 @@ def main(argv=None) -> int:
                  "edge": {"threshold": st.edge_threshold}}
         for kind, options in ramps.items():  # the same files as `hatchgen ramp`: N×1 PNG + JSON sidecar
             print(f"wrote {write_ramp(out / 'ramps', kind, width=st.ramp_width, **options)}")
-    finally:
-        renderer.release()
     return 0
 
 

@@ -67,12 +67,9 @@ def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta
 
     from renderer.gpu.pipeline import Renderer
 
-    renderer = Renderer()
-    try:
+    with Renderer() as renderer:
         image = renderer.render(scene)
         for note in renderer.notes:
             print(f"hatchrender: {note}", file=sys.stderr)
         write_png(out_path, image)
-    finally:
-        renderer.release()
     print(f"hatchrender: wrote {out_path} ({image.shape[1]}x{image.shape[0]})", file=sys.stderr)

@@ -55,16 +55,10 @@ def run_tone_curve(scene, atlas, *, window="auto", renderer=None) -> dict:
     """Render ``scene`` with ``atlas`` and return the tone-curve stats (see :mod:`renderer.measure.tonecurve`)."""
     from renderer.measure.compare import measure_tone
 
-    own = renderer is None
-    if own:
-        from renderer.gpu.pipeline import Renderer
+    from renderer.gpu.pipeline import renderer_or_new
 
-        renderer = Renderer()
-    try:
-        stats = measure_tone(renderer, scene, atlas, window=window)
-    finally:
-        if own:
-            renderer.release()
+    with renderer_or_new(renderer) as r:
+        stats = measure_tone(r, scene, atlas, window=window)
     stats.pop("frame")
     return stats
 

@@ -82,12 +82,11 @@ def turntable(scene_file, frames, degrees, size, fps, window, out):
         from tqdm import tqdm
 
         bar = tqdm(total=frames, desc="turntable", unit="frame", file=sys.stderr)
-    renderer = Renderer()
     try:
-        images = render_turntable(renderer, scene, frames=frames, degrees=degrees,
-                                  progress=bar.update if bar is not None else None)
+        with Renderer() as renderer:
+            images = render_turntable(renderer, scene, frames=frames, degrees=degrees,
+                                      progress=bar.update if bar is not None else None)
     finally:
-        renderer.release()
         if bar is not None:
             bar.close()
     write_animation(out_path, images, fps=fps)

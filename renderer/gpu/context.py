@@ -10,7 +10,7 @@ import os
 
 from hatchgen.errors import InputError
 
-__all__ = ["create_context", "GLContextError", "INSTALL_HINT"]
+__all__ = ["create_context", "make_current", "GLContextError", "INSTALL_HINT"]
 
 INSTALL_HINT = "install EGL and Mesa (Debian/Ubuntu: apt-get install libegl1 libgl1-mesa-dri libegl-mesa0)"
 
@@ -22,6 +22,15 @@ class GLContextError(InputError):
 def _library(kind: str, given: str | None) -> str:
     env = {"EGL": "GLCONTEXT_LINUX_LIBEGL", "GL": "GLCONTEXT_LINUX_LIBGL"}[kind]
     return given or os.environ.get(env) or ctypes.util.find_library(kind) or f"lib{kind}.so.1 (not found by ctypes.util.find_library)"
+
+
+def make_current(ctx) -> None:
+    """Make ``ctx`` current and leave it current (creating another context, e.g. in the CLI, switches).
+
+    moderngl's only make-current is ``Context.__enter__``; its ``__exit__`` would restore the
+    context current at creation time (none, for standalone EGL), so it is deliberately not called.
+    """
+    ctx.__enter__()
 
 
 def create_context(*, backend: str = "egl", require: int = 450, window: bool = False,
@@ -50,10 +59,8 @@ def create_context(*, backend: str = "egl", require: int = 450, window: bool = F
     True
     >>> ctx.release()
     """
-    try:
-        import moderngl
-    except ImportError as exc:  # pragma: no cover - moderngl is a dependency
-        raise GLContextError(f"GL context: cannot import moderngl ({exc}); pip install moderngl") from None
+    import moderngl
+
     if window:
         try:
             return moderngl.create_context(require=require)

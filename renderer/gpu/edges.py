@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from renderer.gpu import programs as gp
+from renderer.gpu.cache import PerObject
 from renderer.gpu.shaderlib import compose
 
 __all__ = ["crease_edges", "ExtraPasses", "LINE_LIFT"]
@@ -66,31 +68,33 @@ class ExtraPasses:
 
     def __init__(self, ctx):
         self.ctx = ctx
-        self._objects: dict = {}
+        self._programs: dict = {}          # (vertex, fragment, geometry) stage files -> program
+        self._fullscreen_vaos: dict = {}   # the same key -> VAO of the full-screen triangle
+        self._fullscreen_vbo = None
+        self._creases = PerObject()        # mesh -> {crease angle: (line vbo or None, vertex count, VAO or None)}
+        self._targets: dict = {}           # ("geometry", size) -> framebuffer
+        self._grains: dict = {}            # (shape, hash of the bytes) -> texture
 
     # -- cached objects --------------------------------------------------
     def _program(self, vertex: str, fragment: str, geometry: str | None = None):
-        key = ("program", vertex, fragment, geometry)
-        if key not in self._objects:
-            kw = {"vertex_shader": compose(vertex), "fragment_shader": compose(fragment)}
-            if geometry:
-                kw["geometry_shader"] = compose(geometry)
-            self._objects[key] = self.ctx.program(**kw)
-        return self._objects[key]
+        key = (vertex, fragment, geometry)
+        if key not in self._programs:
+            self._programs[key] = gp.build_program(self.ctx, compose(vertex), compose(fragment),
+                                                   compose(geometry) if geometry else None)
+        return self._programs[key]
 
-    def _fullscreen(self, program):
-        key = ("fullscreen", id(program))
-        if ("fullscreen-vbo",) not in self._objects:
-            self._objects[("fullscreen-vbo",)] = self.ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], "f4").tobytes())
-        if key not in self._objects:
-            self._objects[key] = self.ctx.vertex_array(program, [(self._objects[("fullscreen-vbo",)], "2f", "in_corner")])
-        return self._objects[key]
+    def _fullscreen(self, vertex: str, fragment: str):
+        key = (vertex, fragment, None)
+        if self._fullscreen_vbo is None:
+            self._fullscreen_vbo = self.ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], "f4").tobytes())
+        if key not in self._fullscreen_vaos:
+            self._fullscreen_vaos[key] = self.ctx.vertex_array(self._program(vertex, fragment),
+                                                               [(self._fullscreen_vbo, "2f", "in_corner")])
+        return self._fullscreen_vaos[key]
 
     def _set(self, program, **values):
-        from renderer.gpu.programs import set_uniform
-
         for name, value in values.items():
-            set_uniform(program, name, value)
+            gp.set_uniform(program, name, value)
 
     # -- passes ----------------------------------------------------------
     def hull(self, vao_for, mesh, *, setup: dict, width_px: float, fov: float, height: int, ink, crease_angle: float):
@@ -98,7 +102,7 @@ class ExtraPasses:
         import moderngl
 
         ctx = self.ctx
-        prog = self._program("hull.vert", "outline.frag")
+        prog = self._program("hull.vert", "ink.frag")
         per_pixel = 2.0 * math.tan(math.radians(fov) / 2.0) / height
         self._set(prog, uViewProjection=setup["view_projection"], uOutlineWorld=width_px * per_pixel, uInk=ink)
         vao, count = vao_for(prog, mesh)
@@ -111,25 +115,24 @@ class ExtraPasses:
             ctx.disable(moderngl.CULL_FACE)
         if crease_angle >= 180.0:
             return
-        key = ("creases", id(mesh), float(crease_angle))
-        if key not in self._objects:
+        per_angle = self._creases.get(mesh, dict)
+        if float(crease_angle) not in per_angle:
             segments = crease_edges(mesh.positions, mesh.faces, crease_angle=crease_angle)
-            self._objects[("keep", id(mesh))] = mesh
-            vbo = ctx.buffer(np.ascontiguousarray(segments, np.float32).tobytes()) if len(segments) else None
-            self._objects[key] = (vbo, 2 * len(segments))
-        vbo, n = self._objects[key]
+            vbo = vao = None
+            if len(segments):
+                vbo = ctx.buffer(np.ascontiguousarray(segments, np.float32).tobytes())
+                vao = ctx.vertex_array(self._program("lines.vert", "ink.frag", "lines.geom"), [(vbo, "3f", "in_position")])
+            per_angle[float(crease_angle)] = (vbo, 2 * len(segments), vao)
+        _, n, vao = per_angle[float(crease_angle)]
         if not n:
             return
-        lines = self._program("lines.vert", "outline.frag", "lines.geom")
-        vkey = ("lines-vao", key)
-        if vkey not in self._objects:
-            self._objects[vkey] = ctx.vertex_array(lines, [(vbo, "3f", "in_position")])
+        lines = self._program("lines.vert", "ink.frag", "lines.geom")
         w, h = ctx.viewport[2:]
         # lift towards the eye: LINE_LIFT half-widths of the line in world units at the vertex's depth
         lift = LINE_LIFT * 0.5 * max(width_px, 1.0) * per_pixel
         self._set(lines, uViewProjection=setup["view_projection"], uViewport=(w, h), uOutlineWidth=width_px,
                   uEye=setup["eye"], uLineLift=lift, uDepthBias=2e-4, uInk=ink)
-        self._objects[vkey].render(moderngl.LINES, vertices=n)
+        vao.render(moderngl.LINES, vertices=n)
 
     def screen_edges(self, target, vao_for, mesh, *, setup: dict, width_px: float, crease_angle: float, ink):
         """G-buffer-lite pass (normal, eye distance) then a full-frame edge pass blended onto ``target``."""
@@ -137,10 +140,10 @@ class ExtraPasses:
 
         ctx = self.ctx
         size = target.size
-        key = ("geometry-fbo", size)
-        if key not in self._objects:
-            self._objects[key] = ctx.framebuffer([ctx.texture(size, 4, dtype="f4")], ctx.depth_renderbuffer(size))
-        fbo = self._objects[key]
+        key = ("geometry", size)
+        if key not in self._targets:
+            self._targets[key] = ctx.framebuffer([ctx.texture(size, 4, dtype="f4")], ctx.depth_renderbuffer(size))
+        fbo = self._targets[key]
         prog = self._program("mesh.vert", "edges_gbuffer.frag")
         self._set(prog, uViewProjection=setup["view_projection"], uEye=setup["eye"], uUvScale=(1.0, 1.0))
         vao, count = vao_for(prog, mesh)
@@ -152,24 +155,24 @@ class ExtraPasses:
         fbo.color_attachments[0].use(0)
         self._set(edges, uGeometry=0, uRadius=max(0.5 * width_px, 0.5), uInk=ink,
                   uCreaseCos=math.cos(math.radians(crease_angle)), uDepthTolerance=0.02)
-        self._blend_onto(target, edges, (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA))
+        self._blend_onto(target, ("fullscreen.vert", "edges_screen.frag"), (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA))
 
     def paper(self, target, grain: np.ndarray, *, strength: float, scale: float):
         """Multiply the frame by the paper grain (``grain`` uint8, 255 = paper top)."""
         import moderngl
 
-        key = ("grain", grain.shape, hash(grain.tobytes()))
-        if key not in self._objects:
+        key = (grain.shape, hash(grain.tobytes()))
+        if key not in self._grains:
             tex = self.ctx.texture(grain.shape[::-1], 1, np.ascontiguousarray(grain, np.uint8).tobytes())
             tex.repeat_x = tex.repeat_y = True
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self._objects[key] = tex
+            self._grains[key] = tex
         prog = self._program("fullscreen.vert", "paper.frag")
-        self._objects[key].use(0)
+        self._grains[key].use(0)
         self._set(prog, uGrain=0, uStrength=strength, uScale=scale)
-        self._blend_onto(target, prog, (moderngl.DST_COLOR, moderngl.ZERO))
+        self._blend_onto(target, ("fullscreen.vert", "paper.frag"), (moderngl.DST_COLOR, moderngl.ZERO))
 
-    def _blend_onto(self, target, program, blend_func):
+    def _blend_onto(self, target, stages: tuple, blend_func):
         import moderngl
 
         ctx = self.ctx
@@ -179,21 +182,41 @@ class ExtraPasses:
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = blend_func
         try:
-            self._fullscreen(program).render(moderngl.TRIANGLES, vertices=3)
+            self._fullscreen(*stages).render(moderngl.TRIANGLES, vertices=3)
         finally:
             ctx.disable(moderngl.BLEND)
             ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA)
             ctx.enable(moderngl.DEPTH_TEST)
 
+    def forget(self, mesh) -> None:
+        """Release the crease lines made for ``mesh``."""
+        for vbo, _, vao in (self._creases.pop(mesh) or {}).values():
+            for obj in (vao, vbo):
+                if obj is not None:
+                    obj.release()
+
+    def stats(self) -> dict:
+        """GL objects held, by kind."""
+        lines = [entry for per_angle in self._creases.values() for entry in per_angle.values()]
+        return {"programs": len(self._programs),
+                "buffers": sum(vbo is not None for vbo, _, _ in lines) + (self._fullscreen_vbo is not None),
+                "vertex_arrays": len(self._fullscreen_vaos) + sum(vao is not None for _, _, vao in lines),
+                "textures": len(self._grains), "framebuffers": len(self._targets)}
+
     def release(self):
-        for key, obj in list(self._objects.items()):
-            if key[0] == "keep":
-                continue
-            if key[0] == "creases":
-                obj = obj[0]
-            if key[0] == "geometry-fbo":
-                for att in list(obj.color_attachments) + [obj.depth_attachment]:
-                    att.release()
-            if obj is not None and hasattr(obj, "release"):
-                obj.release()
-        self._objects = {}
+        for mesh_lines in self._creases.values():
+            for vbo, _, vao in mesh_lines.values():
+                for obj in (vao, vbo):
+                    if obj is not None:
+                        obj.release()
+        for vao in self._fullscreen_vaos.values():
+            vao.release()
+        if self._fullscreen_vbo is not None:
+            self._fullscreen_vbo.release()
+        for fbo in self._targets.values():
+            for att in list(fbo.color_attachments) + [fbo.depth_attachment]:
+                att.release()
+            fbo.release()
+        for obj in list(self._grains.values()) + list(self._programs.values()):
+            obj.release()
+        self.__init__(self.ctx)

@@ -16,11 +16,12 @@ texture units of a draw), ``frame`` (render targets, readback, release),
 Examples
 --------
 >>> from renderer.scene import parse_scene
->>> r = Renderer()
->>> image = r.render(parse_scene({"output": {"size": [32, 24], "samples": 0}, "style": {"shader": "basic"}}))
+>>> with Renderer() as r:
+...     image = r.render(parse_scene({"output": {"size": [32, 24], "samples": 0}, "style": {"shader": "basic"}}))
+...     sorted(r.stats())
+['buffers', 'framebuffers', 'programs', 'textures', 'vertex_arrays']
 >>> image.shape, image.dtype.name
 ((24, 32, 3), 'uint8')
->>> r.release()
 """
 from __future__ import annotations
 
@@ -30,19 +31,12 @@ from renderer.gpu import frame
 from renderer.gpu import programs as gp
 from renderer.gpu import textures as gt
 from renderer.gpu.bindings import bind_scene
-from renderer.gpu.scene_textures import SceneTextures, release_cached
+from renderer.gpu.cache import PerObject
+from renderer.gpu.context import make_current
+from renderer.gpu.scene_textures import SceneTextures, TextureCache
 from renderer.scene import Scene, effects
 
-__all__ = ["Renderer", "render", "camera_setup"]
-
-
-def _make_current(ctx):
-    """Make ``ctx`` current and leave it current (creating another context, e.g. in the CLI, switches).
-
-    moderngl's only make-current is ``Context.__enter__``; its ``__exit__`` would restore the
-    context current at creation time (none, for standalone EGL), so it is deliberately not called.
-    """
-    ctx.__enter__()
+__all__ = ["Renderer", "render", "camera_setup", "renderer_or_new"]
 
 
 def _current(method):
@@ -51,7 +45,7 @@ def _current(method):
 
     @functools.wraps(method)
     def wrapper(self, *args, **kwargs):
-        _make_current(self.ctx)
+        make_current(self.ctx)
         return method(self, *args, **kwargs)
 
     return wrapper
@@ -91,7 +85,12 @@ def camera_setup(scene: Scene) -> dict:
 
 
 class Renderer:
-    """Draws scenes; keeps GPU objects between frames.
+    """Draws scenes; keeps GPU objects between frames. Use it as a context manager::
+
+        with Renderer() as r:
+            image = r.render(scene)
+
+    Leaving the ``with`` block releases every GPU object (and the context if this renderer made it).
 
     Parameters
     ----------
@@ -108,10 +107,48 @@ class Renderer:
         else:
             self._owns_ctx = False
         self.ctx = ctx
-        self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
-        self._textures, self._framebuffers = {}, {}   # see renderer.gpu.scene_textures and renderer.gpu.frame
+        self._released = False
+        self._sources: dict = {}        # (fragment, features, values) -> (vertex, fragment) GLSL
+        self._programs: dict = {}       # (vertex, fragment) GLSL -> program
+        self._meshes: dict = {}         # (source, tessellation) -> Mesh
+        self._mesh_buffers = PerObject()  # Mesh -> {"faces" | "parts": (vbo, ibo, count, PerObject program -> VAO)}
+        self._textures = TextureCache()
+        self._framebuffers: dict = {}   # see renderer.gpu.frame
+        self._passes = None             # renderer.gpu.edges.ExtraPasses, made when a scene asks for a pass
         self.notes: list = []
-        self._atlas_override = None
+
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+    def stats(self) -> dict:
+        """GL objects this renderer holds, by kind: programs, buffers, vertex_arrays, textures, framebuffers.
+
+        Constant from frame to frame once every scene drawn has been drawn once (the long-run check).
+        """
+        entries = [e for buffers in self._mesh_buffers.values() for e in buffers.values()]
+        fbos = {id(f) for v in self._framebuffers.values() for f in (v if isinstance(v, tuple) else (v,))}
+        out = {"programs": len(self._programs), "buffers": 2 * len(entries),
+               "vertex_arrays": sum(len(vaos) for *_, vaos in entries),
+               "textures": self._textures.texture_count(), "framebuffers": len(fbos)}
+        if self._passes is not None:
+            for kind, n in self._passes.stats().items():
+                out[kind] += n
+        return out
+
+    def forget(self, mesh) -> None:
+        """Release the GPU objects made for ``mesh`` (buffers, VAOs, crease lines); the next draw remakes them."""
+        make_current(self.ctx)
+        for vbo, ibo, _, vaos in (self._mesh_buffers.pop(mesh) or {}).values():
+            for vao in vaos.values():
+                vao.release()
+            vbo.release()
+            ibo.release()
+        if self._passes is not None:
+            self._passes.forget(mesh)
+        self._meshes = {k: m for k, m in self._meshes.items() if m is not mesh}
 
     # -- resources -------------------------------------------------------
     def mesh(self, scene: Scene):
@@ -125,29 +162,25 @@ class Renderer:
         return self._meshes[key]
 
     def sources(self, scene: Scene, *, fragment: str | None = None, atlas=None) -> tuple:
-        """(vertex, fragment) GLSL the scene's program is built from (composed, not compiled)."""
-        if atlas is not None:
-            self._atlas_override = atlas
-            try:
-                return self.sources(scene, fragment=fragment)
-            finally:
-                self._atlas_override = None
+        """(vertex, fragment) GLSL the scene's program is built from (composed, not compiled).
+
+        ``atlas`` (a :class:`hatchgen.atlas.Atlas`) replaces the scene's own, as in :meth:`draw`.
+        """
         fragment = fragment or scene.style.shader
         features = set(effects(scene))
         values = {}
         if fragment == "gbuffer":
             features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
         elif "MODE_ARRAY" in features:
-            tones = self._scene_textures(scene).atlas().tones
+            tones = self._scene_textures(scene, atlas).atlas().tones
             values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
-        key = ("sources", fragment, frozenset(features), tuple(sorted(values.items())))
-        cache = self.__dict__.setdefault("_sources_cache", {})
-        if key not in cache:  # composing reads the shader files: once per feature set, not per frame
-            cache[key] = gp.program_sources(fragment, features, values)
-        return cache[key]
+        key = (fragment, frozenset(features), tuple(sorted(values.items())))
+        if key not in self._sources:  # composing reads the shader files: once per feature set, not per frame
+            self._sources[key] = gp.program_sources(fragment, features, values)
+        return self._sources[key]
 
-    def _program(self, scene: Scene, fragment: str | None = None):
-        vs, fs = self.sources(scene, fragment=fragment)
+    def _program(self, scene: Scene, fragment: str | None = None, *, atlas=None):
+        vs, fs = self.sources(scene, fragment=fragment, atlas=atlas)
         key = (vs, fs)
         if key not in self._programs:
             self._programs[key] = gp.build_program(self.ctx, vs, fs)
@@ -155,37 +188,31 @@ class Renderer:
 
     def _vao(self, program, mesh, order=None):
         """VAO of ``mesh`` for ``program``; ``order`` (faces grouped by part) gives a reordered index buffer."""
-        mkey = id(mesh) if order is None else ("parts", id(mesh))
-        if mkey not in self._buffers:
-            vbo, ibo, count = gp.mesh_buffers(self.ctx, mesh)  # keep mesh alive: id stays unique
+        buffers = self._mesh_buffers.get(mesh, dict)
+        layout = "faces" if order is None else "parts"
+        if layout not in buffers:
+            vbo, ibo, count = gp.mesh_buffers(self.ctx, mesh)
             if order is not None:
                 ibo.write(np.ascontiguousarray(mesh.faces[order].reshape(-1), np.uint32).tobytes())
-            self._buffers[mkey] = (mesh, vbo, ibo, count)
-        _, vbo, ibo, count = self._buffers[mkey]
-        vkey = (mkey, id(program))
-        if vkey not in self._vaos:
-            self._vaos[vkey] = gp.build_vao(self.ctx, program, vbo, ibo)
-        return self._vaos[vkey], count
+            buffers[layout] = (vbo, ibo, count, PerObject())
+        vbo, ibo, count, vaos = buffers[layout]
+        return vaos.get(program, lambda: gp.build_vao(self.ctx, program, vbo, ibo)), count
 
-    def _scene_textures(self, scene: Scene) -> SceneTextures:
-        """The textures ``scene`` samples, made on first use (the draw's atlas override, if any, replaces its own)."""
-        return SceneTextures(self.ctx, self._textures, scene, atlas=self._atlas_override)
+    def _scene_textures(self, scene: Scene, atlas=None) -> SceneTextures:
+        """The textures ``scene`` samples, made on first use (``atlas``, when given, replaces its own)."""
+        return SceneTextures(self.ctx, self._textures, scene, atlas=atlas)
 
     # -- passes ----------------------------------------------------------
     @_current
     def draw(self, scene: Scene, *, mesh=None, atlas=None):
         """Draw the scene into the cached framebuffer (resolved when MSAA) and return that framebuffer.
 
-        ``mesh`` / ``atlas`` (a :class:`hatchgen.atlas.Atlas`) replace the scene's own when given.
-        No readback: benchmarks time this, bounded by ``ctx.finish()``.
+        ``mesh`` / ``atlas`` (a :class:`hatchgen.atlas.Atlas`) replace the scene's own when given
+        (``atlas`` for every mesh part). No readback: benchmarks time this, bounded by ``ctx.finish()``.
         """
-        self._atlas_override = atlas
-        try:
-            return self._draw(scene, mesh)
-        finally:
-            self._atlas_override = None
+        return self._draw(scene, mesh, atlas)
 
-    def _draw(self, scene: Scene, mesh):
+    def _draw(self, scene: Scene, mesh, atlas):
         import moderngl
 
         ctx = self.ctx
@@ -199,8 +226,8 @@ class Renderer:
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
         for part_scene, first, count in items:
             fragment = part_scene.style.shader
-            program = self._program(part_scene)
-            bind_scene(program, part_scene, fragment, setup, self._scene_textures(part_scene))
+            program = self._program(part_scene, atlas=atlas)
+            bind_scene(program, part_scene, fragment, setup, self._scene_textures(part_scene, atlas))
             vao, total = self._vao(program, mesh, order)
             ctx.wireframe = fragment == "wireframe"
             try:
@@ -232,7 +259,9 @@ class Renderer:
         if feats & {"OUTLINE_HULL", "OUTLINE_SCREEN", "PAPER_GRAIN"}:
             from renderer.gpu.edges import ExtraPasses
 
-            passes = self._textures.setdefault(("passes",), ExtraPasses(self.ctx))
+            if self._passes is None:
+                self._passes = ExtraPasses(self.ctx)
+            passes = self._passes
         if "OUTLINE_HULL" in feats:
             passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
                         height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
@@ -276,37 +305,52 @@ class Renderer:
                 "lighting": planes[2][..., 2].copy(), "spec": planes[2][..., 3].copy(),
                 "eye": setup["eye"], "light": setup["light"]}
 
+    def make_current(self) -> None:
+        """Make this renderer's context current (another context, e.g. a second renderer's, may have been)."""
+        make_current(self.ctx)
+
     def release(self):
-        """Release every GPU object (and the context if this renderer created it)."""
-        _make_current(self.ctx)
+        """Release every GPU object (and the context if this renderer created it); a second call does nothing."""
+        if self._released:
+            return
+        make_current(self.ctx)
         self._release_objects()
         if self._owns_ctx:
             self.ctx.release()
+        self._released = True
 
     def release_framebuffers(self):
         """Release the cached framebuffers only (the next draw re-creates them at its size; the viewer's resize)."""
-        _make_current(self.ctx)
+        make_current(self.ctx)
         frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._framebuffers = {}
 
     def _release_objects(self):
-        for vao in self._vaos.values():
-            vao.release()
-        for _, vbo, ibo, _ in self._buffers.values():
-            vbo.release()
-            ibo.release()
+        for mesh_buffers in self._mesh_buffers.values():
+            for vbo, ibo, _, vaos in mesh_buffers.values():
+                for vao in vaos.values():
+                    vao.release()
+                vbo.release()
+                ibo.release()
         for prog in self._programs.values():
             prog.release()
-        release_cached(self._textures)
+        self._textures.release()
+        if self._passes is not None:
+            self._passes.release()
         frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
-        self._programs, self._meshes, self._buffers, self._vaos = {}, {}, {}, {}
-        self._textures, self._framebuffers = {}, {}
+        self._programs, self._meshes, self._sources, self._framebuffers = {}, {}, {}, {}
+        self._mesh_buffers, self._passes = PerObject(), None
 
 
 def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
     """Render one scene with a temporary :class:`Renderer` (convenience; reuse a Renderer for many frames)."""
-    r = Renderer()
-    try:
+    with Renderer() as r:
         return r.render(scene, mesh=mesh, atlas=atlas)
-    finally:
-        r.release()
+
+
+def renderer_or_new(renderer=None):
+    """``with renderer_or_new(renderer) as r``: ``renderer`` itself (left open), or a new :class:`Renderer`
+    released at the end of the block (functions that take an optional renderer)."""
+    import contextlib
+
+    return contextlib.nullcontext(renderer) if renderer is not None else Renderer()

@@ -9,8 +9,8 @@ __all__ = ["program_sources", "build_program", "mesh_buffers", "build_vao", "set
 
 STAGES = {
     "basic": "basic.frag", "toon": "toon.frag", "penink": "penink.frag",
-    "wireframe": "wireframe.frag", "textured": "textured.frag", "gbuffer": "gbuffer.frag",
-    "gooch": "gooch.frag", "flat": "flat.frag",
+    "wireframe": "ink.frag", "textured": "textured.frag", "gbuffer": "gbuffer.frag",
+    "gooch": "gooch.frag", "flat": "ink.frag",
 }
 
 
@@ -25,14 +25,19 @@ def program_sources(fragment: str, features, values: dict | None = None) -> tupl
     return compose("mesh.vert", defines=defines), compose(STAGES[fragment], defines=defines)
 
 
-def build_program(ctx, vertex_source: str, fragment_source: str):
-    """Compile and link; a compiler message keeps the ``// files:`` map of the composed source."""
+def build_program(ctx, vertex_source: str, fragment_source: str, geometry_source: str | None = None):
+    """Compile and link; a compiler message keeps the ``// files:`` map of the composed sources."""
     import moderngl
 
+    stages = {"vertex_shader": vertex_source, "fragment_shader": fragment_source}
+    if geometry_source is not None:
+        stages["geometry_shader"] = geometry_source
     try:
-        return ctx.program(vertex_shader=vertex_source, fragment_shader=fragment_source)
+        return ctx.program(**stages)
     except moderngl.Error as exc:
         files = fragment_source.splitlines()[1] + " | vertex " + vertex_source.splitlines()[1]
+        if geometry_source is not None:
+            files += " | geometry " + geometry_source.splitlines()[1]
         raise RuntimeError(f"shader compile/link failed: {exc}\n{files}") from None
 
 

@@ -1,18 +1,41 @@
 """The textures a scene samples: its atlas in three layouts, toon and edge ramps, paper grain.
 
 Each is made on first use only (an atlas or ramp is generated through
-:mod:`hatchgen.presets`, disk-cached) and kept in a dict the
-:class:`~renderer.gpu.pipeline.Renderer` owns, so frames after the first upload
-nothing. Keys are plain tuples: ``("atlas", spec, size, tones, mips, seed)``
-for an :class:`~hatchgen.atlas.Atlas`, ``(layout, id(atlas))`` for its
-``(texture, has_mips)``, ``("ramp", kind, options)`` for a ramp texture,
-``("grain", seed)`` for the paper grain array.
+:mod:`hatchgen.presets`, disk-cached) and kept in the :class:`TextureCache`
+the :class:`~renderer.gpu.pipeline.Renderer` owns, so frames after the first
+upload nothing: atlases by ``(spec, size, tones, mips, seed)``, each atlas's
+``(texture, has_mips)`` uploads by the atlas itself (:class:`~renderer.gpu.cache.PerObject`)
+and then by layout, ramp textures by ``(kind, options)``, paper grain arrays by seed.
 """
 from __future__ import annotations
 
 from renderer.gpu import textures as gt
+from renderer.gpu.cache import PerObject
 
-__all__ = ["SceneTextures", "release_cached"]
+__all__ = ["SceneTextures", "TextureCache"]
+
+
+class TextureCache:
+    """The textures (and the atlases and grain arrays they come from) of one renderer."""
+
+    def __init__(self):
+        self.atlases: dict = {}          # (spec, size, tones, mips, seed) -> Atlas
+        self.uploads = PerObject()       # Atlas -> {layout key: (texture, has_mips)}
+        self.ramps: dict = {}            # (kind, options) -> texture
+        self.grains: dict = {}           # seed -> (256, 256) uint8
+
+    def texture_count(self) -> int:
+        """GL textures held (atlas uploads and ramps)."""
+        return sum(len(u) for u in self.uploads.values()) + len(self.ramps)
+
+    def release(self) -> None:
+        """Release every texture; atlases and arrays are left to the garbage collector."""
+        for uploads in self.uploads.values():
+            for tex, _ in uploads.values():
+                tex.release()
+        for tex in self.ramps.values():
+            tex.release()
+        self.__init__()
 
 
 class SceneTextures:
@@ -22,15 +45,15 @@ class SceneTextures:
     ----------
     ctx : moderngl.Context
         The context textures are created in (current while they are).
-    cache : dict
-        Shared between frames and scenes; :func:`release_cached` releases it.
+    cache : TextureCache
+        Shared between frames and scenes; :meth:`TextureCache.release` releases it.
     scene : renderer.scene.Scene
         Its [style] names the atlas, ramps and paper grain.
     atlas : hatchgen.atlas.Atlas, optional
         Replaces the scene's own atlas (benchmarks, tests).
     """
 
-    def __init__(self, ctx, cache: dict, scene, *, atlas=None):
+    def __init__(self, ctx, cache: TextureCache, scene, *, atlas=None):
         self.ctx, self.cache, self.scene, self.override = ctx, cache, scene, atlas
 
     def atlas(self):
@@ -40,28 +63,28 @@ class SceneTextures:
         if self.override is not None:
             return self.override
         st = self.scene.style
-        key = ("atlas", st.atlas, st.atlas_size, st.tones, st.mips, st.atlas_seed)
-        if key not in self.cache:
-            self.cache[key] = load_atlas(st.atlas, size=st.atlas_size, tones=st.tones, mips=st.mips,
-                                         seed=st.atlas_seed)
-        return self.cache[key]
+        key = (st.atlas, st.atlas_size, st.tones, st.mips, st.atlas_seed)
+        if key not in self.cache.atlases:
+            self.cache.atlases[key] = load_atlas(st.atlas, size=st.atlas_size, tones=st.tones, mips=st.mips,
+                                                 seed=st.atlas_seed)
+        return self.cache.atlases[key]
 
     def atlas_texture(self, layout: str):
         """The atlas as a texture with the scene's filter: ``layout`` is packed, strip or threshold."""
         atlas = self.atlas()
-        key = (layout, id(atlas)) if layout != "threshold" else (layout, id(atlas), self.scene.style.threshold_calibration)
-        if key not in self.cache:
-            self.cache[("keep", id(atlas))] = atlas  # keep it alive so its id stays unique
+        uploads = self.cache.uploads.get(atlas, dict)
+        key = layout if layout != "threshold" else (layout, self.scene.style.threshold_calibration)
+        if key not in uploads:
             if layout == "threshold":
                 from hatchgen.presets import load_threshold
                 from renderer.gpu.threshold import upload_threshold
 
-                self.cache[key] = upload_threshold(self.ctx, load_threshold(
+                uploads[key] = upload_threshold(self.ctx, load_threshold(
                     atlas, calibrate=self.scene.style.threshold_calibration))
             else:
                 upload = gt.upload_packed_atlas if layout == "packed" else gt.upload_strip
-                self.cache[key] = upload(self.ctx, atlas)
-        tex, has_mips = self.cache[key]
+                uploads[key] = upload(self.ctx, atlas)
+        tex, has_mips = uploads[key]
         gt.set_filter(self.ctx, tex, self.scene.style.filter, has_mips=has_mips)
         return tex
 
@@ -75,29 +98,17 @@ class SceneTextures:
             opts["bands"] = st.diffuse_bands
         else:
             opts["threshold"] = st.specular_threshold if kind == "specular" else st.edge_threshold
-        key = ("ramp", kind, tuple(sorted(opts.items())))
-        if key not in self.cache:
-            self.cache[key] = gt.upload_ramp(self.ctx, load_ramp(kind, **opts))
-        return self.cache[key]
+        key = (kind, tuple(sorted(opts.items())))
+        if key not in self.cache.ramps:
+            self.cache.ramps[key] = gt.upload_ramp(self.ctx, load_ramp(kind, **opts))
+        return self.cache.ramps[key]
 
     def paper_grain(self):
         """The paper grain (256x256 uint8, seeded by ``[style].atlas_seed``) as an array."""
         from hatchgen.paper import make_paper_grain
 
         seed = self.scene.style.atlas_seed
-        key = ("grain", seed)
-        if key not in self.cache:
-            self.cache[key] = make_paper_grain(size=256, seed=seed)
-        return self.cache[key]
+        if seed not in self.cache.grains:
+            self.cache.grains[seed] = make_paper_grain(size=256, seed=seed)
+        return self.cache.grains[seed]
 
-
-def release_cached(cache: dict) -> None:
-    """Release every GPU object in ``cache``: textures, ``(texture, has_mips)`` pairs, anything with ``release``.
-
-    Atlases and arrays (no ``release``) are left to the garbage collector; the
-    caller empties the dict.
-    """
-    for value in cache.values():
-        tex = value[0] if isinstance(value, tuple) else value
-        if hasattr(tex, "release"):
-            tex.release()

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hatchgen.pixels import block_mean, brightness
 from renderer.measure import tonecurve as tc
 
 __all__ = ["SPHERE_TONE", "ATLAS_METRICS", "tone_scene", "atlas_label", "downsample", "artifact",
@@ -87,11 +88,10 @@ def atlas_label(spec) -> str:
 
 def downsample(image: np.ndarray, factor: int) -> np.ndarray:
     """Area downsampling: the mean of each ``factor`` × ``factor`` block (float64; sides must divide)."""
-    image = np.asarray(image, np.float64)
-    h, w = image.shape[:2]
+    h, w = np.shape(image)[:2]
     if h % factor or w % factor:
         raise ValueError(f"image {w}x{h} is not divisible by {factor}")
-    return image.reshape(h // factor, factor, w // factor, factor, *image.shape[2:]).mean(axis=(1, 3))
+    return block_mean(image, factor)
 
 
 def artifact(frame: np.ndarray, reference: np.ndarray, mask: np.ndarray) -> dict:
@@ -107,7 +107,7 @@ def artifact(frame: np.ndarray, reference: np.ndarray, mask: np.ndarray) -> dict
     """
     from skimage.metrics import structural_similarity
 
-    b = tc.brightness(frame)
+    b = brightness(frame)
     ref = np.asarray(reference, np.float64)
     mask = np.asarray(mask, bool)
     mad = float(np.abs(b - ref)[mask].mean()) if mask.any() else 0.0
@@ -126,7 +126,7 @@ def measure_tone(renderer, scene, atlas, *, window="auto", gbuffer=None) -> dict
     frame = renderer.render(scene, atlas=atlas)
     if window == "auto":
         window = tc.stroke_window(atlas.levels[0], atlas.darkness()[:, 0], g["uv"], g["mask"])
-    stats = tc.tone_curve(g["lighting"], tc.brightness(frame), g["mask"], window=int(window))
+    stats = tc.tone_curve(g["lighting"], brightness(frame), g["mask"], window=int(window))
     stats["frame"] = frame
     return stats
 
@@ -162,16 +162,13 @@ def compare(scene, atlases, *, modes=("array",), renderer=None, supersample: int
     """
     from hatchgen.measure import measure_atlas
 
-    own = renderer is None
-    if own:
-        from renderer.gpu.pipeline import Renderer
+    from renderer.gpu.pipeline import renderer_or_new
 
-        renderer = Renderer()
     if tone is None:
         tone = tone_scene()
     labels = list(labels) if labels is not None else [a.name for a in atlases]
     entries = []
-    try:
+    with renderer_or_new(renderer) as renderer:
         mask = renderer.gbuffer(scene)["mask"]
         tone_gbuffer = renderer.gbuffer(tone) if tone else None
         w, h = scene.output.size
@@ -187,7 +184,7 @@ def compare(scene, atlases, *, modes=("array",), renderer=None, supersample: int
                 if supersample and supersample > 1:
                     big = renderer.render(s.replace(**{"output.size": [w * supersample, h * supersample]}),
                                           atlas=atlas)
-                    entry.update(artifact(frame, downsample(tc.brightness(big), supersample), mask))
+                    entry.update(artifact(frame, downsample(brightness(big), supersample), mask))
                 else:
                     entry.update({"artifact": None, "artifact_dssim": None})
                 if tone:
@@ -199,9 +196,6 @@ def compare(scene, atlases, *, modes=("array",), renderer=None, supersample: int
                     entry["tone"] = None
                 entry["frame"] = frame
                 entries.append(entry)
-    finally:
-        if own:
-            renderer.release()
     return entries
 
 

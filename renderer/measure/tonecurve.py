@@ -2,7 +2,7 @@
 
 Pure numpy (plus :func:`scipy.stats.spearmanr`); no GL. Inputs are a G-buffer's
 ``lighting`` (H, W) in [0, 1], the object ``mask`` (H, W) bool and the rendered
-``brightness`` (H, W) in [0, 1] (:func:`brightness` of an RGB frame).
+``brightness`` (H, W) in [0, 1] (:func:`hatchgen.pixels.brightness` of an RGB frame: Rec. 709 luma).
 
 Definitions
 -----------
@@ -43,26 +43,11 @@ import math
 
 import numpy as np
 
-__all__ = ["MIN_SPEARMAN", "MAX_REVERSAL", "brightness", "box_average", "largest_reversal", "tone_curve",
+__all__ = ["MIN_SPEARMAN", "MAX_REVERSAL", "box_average", "largest_reversal", "tone_curve",
            "stroke_period", "texels_per_pixel", "stroke_window", "is_monotone", "curve_json"]
 
 MIN_SPEARMAN = 0.95
 MAX_REVERSAL = 0.03
-
-
-def brightness(image: np.ndarray) -> np.ndarray:
-    """Brightness in [0, 1] of an (H, W, 3) or (H, W) uint8 frame: the mean of its channels / 255.
-
-    Examples
-    --------
-    >>> brightness(np.array([[[255, 255, 255], [0, 0, 255]]], np.uint8)).round(3).tolist()
-    [[1.0, 0.333]]
-    """
-    image = np.asarray(image)
-    value = image.astype(np.float64)
-    if value.ndim == 3:
-        value = value.mean(axis=2)
-    return value / 255.0 if image.dtype == np.uint8 else value
 
 
 def _box_sum(values: np.ndarray, window: int) -> np.ndarray:

@@ -1,7 +1,7 @@
 """Turntable frames (the camera orbits the mesh about the Y axis) and a temporal flicker metric.
 
-Flicker is measured on *windowed brightness*: the luminance (Rec. 709 weights,
-in [0, 1]) averaged over ``window`` x ``window`` pixel blocks, so that hatching
+Flicker is measured on *windowed brightness*: :func:`hatchgen.pixels.brightness`
+(Rec. 709 luma, in [0, 1]) averaged over ``window`` x ``window`` pixel blocks, so that hatching
 strokes moving smoothly across a block do not count, while tones that pop,
 crawl or shimmer between frames do.
 
@@ -30,10 +30,10 @@ import math
 
 import numpy as np
 
-__all__ = ["turntable_scenes", "render_turntable", "windowed_brightness", "flicker", "excess_flicker",
-           "frame_differences", "LUMA"]
+from hatchgen.pixels import block_mean, brightness
 
-LUMA = (0.2126, 0.7152, 0.0722)
+__all__ = ["turntable_scenes", "render_turntable", "windowed_brightness", "flicker", "excess_flicker",
+           "frame_differences"]
 
 
 def turntable_scenes(scene, *, frames: int, degrees: float = 360.0) -> list:
@@ -84,13 +84,9 @@ def windowed_brightness(frame, *, window: int = 8) -> np.ndarray:
     >>> windowed_brightness(f, window=2).round(6).tolist()
     [[1.0, 0.0], [0.0, 0.0]]
     """
-    a = np.asarray(frame)
-    a = a.astype(np.float64) / 255.0 if a.dtype == np.uint8 else a.astype(np.float64)
-    if a.ndim == 3:
-        a = a @ np.asarray(LUMA)
+    a = brightness(frame)
     w = max(1, min(int(window), a.shape[0], a.shape[1]))
-    h2, w2 = a.shape[0] // w, a.shape[1] // w
-    return a[:h2 * w, :w2 * w].reshape(h2, w, w2, w).mean(axis=(1, 3))
+    return block_mean(a, w)
 
 
 def frame_differences(frames, *, window: int = 8) -> np.ndarray:

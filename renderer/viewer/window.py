@@ -254,16 +254,17 @@ class Viewer:
         """Process events until Esc or the window is closed; returns 0."""
         self._message("hatchrender view: press h for help, Esc to quit")
         try:
-            while not self._quit:
-                self.window.dispatch_events()
-                if self._quit:
-                    break
-                if self._dirty:
-                    self.present()
-                else:
-                    self._status()
-                    time.sleep(0.005)
-            self._status(force=True)
+            with self.renderer:  # released on the way out; close() then finds it released
+                while not self._quit:
+                    self.window.dispatch_events()
+                    if self._quit:
+                        break
+                    if self._dirty:
+                        self.present()
+                    else:
+                        self._status()
+                        time.sleep(0.005)
+                self._status(force=True)
         finally:
             if self._tty:
                 self.err.write("\n")
@@ -271,7 +272,7 @@ class Viewer:
         return 0
 
     def close(self):
-        """Release the Renderer's GPU objects, then the window."""
+        """Release the Renderer's GPU objects (a second release does nothing), then the window."""
         if self.renderer is not None:
             self.renderer.release()
             self.renderer = None

@@ -1,7 +1,0 @@
-#version 330 core
-uniform vec3 uInk;
-out vec4 fragColor;
-
-void main() {
-    fragColor = vec4(uInk, 1.0);
-}
