@@ -7,6 +7,7 @@ Exit codes (documented in the README):
 from __future__ import annotations
 
 import os
+import re
 import sys
 
 __all__ = ["InputError", "MeasurementError", "run_cli", "EXIT_INPUT", "EXIT_MEASURE"]
@@ -18,14 +19,45 @@ EXIT_MEASURE = 3
 class InputError(ValueError):
     """Bad input: the message names the input, the value and what is allowed.
 
+    Library functions name their keyword (``"size: 100 is not a power of two (allowed: 32..4096)"``) and
+    pass it as ``key``; another keyword the message refers to is written ``name=value`` (``"supersample: 8
+    with size=4096 ..."``). A command line turns both into its flags with :meth:`renamed` (the hatchgen and
+    hatchrender commands do it for every error, see :class:`hatchgen.cli.LazyGroup`), so its message reads
+    ``"--size: 100 ..."``.
+
     Parameters
     ----------
     message : str
-        One line, for example ``"--size: 100 is not a power of two (allowed: 32..4096)"``.
+        One line, starting with the input it is about.
+    key : str, optional
+        The keyword argument the message is about (its first word).
+
+    Examples
+    --------
+    >>> exc = InputError("supersample: 8 with size=4096 needs a 32768 px canvas", key="supersample")
+    >>> str(exc.renamed({"supersample": "--supersample", "size": "--size"}))
+    '--supersample: 8 with --size 4096 needs a 32768 px canvas'
+    >>> str(InputError("[style].atlas: 'x' is unknown").renamed({"atlas": "--atlas"}))  # no key: as it is
+    "[style].atlas: 'x' is unknown"
     """
 
-    def __init__(self, message: str):
+    def __init__(self, message: str, *, key: str | None = None):
         super().__init__(" ".join(str(message).split()))
+        self.key = key
+
+    def renamed(self, names: dict) -> "InputError":
+        """The same error with keyword names replaced by ``names`` (keyword -> CLI flag); itself if it has no key
+        or its key is not in ``names``."""
+        if self.key not in names:
+            return self
+        text = str(self)
+        if text.startswith(f"{self.key}:"):
+            text = names[self.key] + text[len(self.key):]
+        for key, flag in names.items():
+            text = re.sub(rf"(?<![\w.-]){re.escape(key)}=", f"{flag} ", text)
+        out = type(self)(text)
+        out.__cause__ = self
+        return out
 
 
 class MeasurementError(RuntimeError):

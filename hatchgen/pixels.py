@@ -1,19 +1,25 @@
 """Pixel helpers shared by hatchgen and the renderer: block sums and means, and the one brightness.
 
-Brightness is **Rec. 709 luma** (BT.709 / sRGB primaries: Y = 0.2126 R + 0.7152 G + 0.0722 B) of the
-stored values, with no transfer function applied. Why this one: every image here is 8-bit sRGB-primaried
-data (the renderer's frames, the PNG and KTX2 files, whose data format descriptor says BT.709), and these
-are the weights that belong to those primaries; Rec. 601 (Pillow's ``L``) belongs to the NTSC 1953
-primaries and a plain channel mean to none. For gray pixels (R = G = B) every choice gives the same
-value, and this one gives it exactly: uint8 input is weighted with the integer weights 2126, 7152, 722
-and divided once, so a gray pixel reads exactly ``value / 255``. The tone curve, the flicker figure and
-``hatchgen import`` all read brightness here.
+Brightness is **Rec. 601 luma** of the stored values (Y' = 0.299 R + 0.587 G + 0.114 B, no transfer
+function applied): the weights of Pillow's ``L`` conversion. Why this one:
+
+- every grayscale image of the project is made with it: a colour scan read by ``hatchgen import`` gives
+  the same tones as the same scan converted to ``L`` by Pillow, and the shipped hand-drawn sets
+  (``pencil``, ``comic``) were imported with these weights, so a fresh import still reproduces them byte
+  for byte;
+- what is measured is ink on paper: the frames of the tone curve and of the flicker figure are gray (black
+  ink, white paper) or nearly so (sepia ink, paper grain), where any luma gives the same value. Rec. 709
+  (the weights of the sRGB primaries) would differ from it only on saturated colour, by at most 0.12.
+
+Gray pixels (R = G = B) read exactly ``value / 255``: uint8 input is weighted with the integer weights
+299, 587, 114 and divided once. The tone curve (:mod:`renderer.measure.tonecurve`), the flicker figure
+(:mod:`renderer.measure.turntable`), atlas comparisons and ``hatchgen import`` all read brightness here.
 
 Examples
 --------
 >>> import numpy as np
 >>> brightness(np.array([[[255, 255, 255], [128, 128, 128], [255, 0, 0]]], np.uint8)).tolist()
-[[1.0, 0.5019607843137255, 0.2126]]
+[[1.0, 0.5019607843137255, 0.299]]
 >>> block_mean(np.arange(16.0).reshape(4, 4), 2).tolist()
 [[2.5, 4.5], [10.5, 12.5]]
 """
@@ -23,13 +29,13 @@ import numpy as np
 
 __all__ = ["LUMA", "brightness", "block_sum", "block_mean"]
 
-#: Rec. 709 luma weights (R, G, B)
-LUMA = (0.2126, 0.7152, 0.0722)
-_LUMA_INT = np.array([2126, 7152, 722], np.int64)   # LUMA x 10000, exact
+#: Rec. 601 luma weights (R, G, B), as Pillow's ``L`` conversion
+LUMA = (0.299, 0.587, 0.114)
+_LUMA_INT = np.array([299, 587, 114], np.int64)   # LUMA x 1000, exact
 
 
 def brightness(image) -> np.ndarray:
-    """Rec. 709 luma in [0, 1] of an (..., 3) RGB image; an (H, W) image is taken as luma already.
+    """Rec. 601 luma in [0, 1] of an (..., 3) RGB image; an (H, W) image is taken as luma already.
 
     uint8 input is scaled by 1/255 (integer weights, one division: gray pixels are exact);
     float input is taken as values in [0, 1].
@@ -37,14 +43,14 @@ def brightness(image) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> brightness(np.array([[0, 51]], np.uint8)).tolist(), brightness(np.array([[[0.5, 0.5, 0.5]]])).tolist()
+    >>> brightness(np.array([[0, 51]], np.uint8)).tolist(), brightness(np.array([[[0.5, 0.5, 0.5]]])).round(9).tolist()
     ([[0.0, 0.2]], [[0.5]])
     """
     a = np.asarray(image)
     if a.ndim == 2:
         return a / 255.0 if a.dtype == np.uint8 else a.astype(np.float64)
     if a.dtype == np.uint8:
-        return (a.astype(np.int64) @ _LUMA_INT) / 2_550_000.0
+        return (a.astype(np.int64) @ _LUMA_INT) / 255_000.0
     return a.astype(np.float64) @ np.asarray(LUMA)
 
 

@@ -62,8 +62,9 @@ def cache_root(cache_dir=None) -> Path:
 
 
 def _version() -> str:
-    from hatchgen import tam
+    import importlib
 
+    tam = importlib.import_module("hatchgen.tam")  # through sys.modules: tests swap the generator there
     return f"{GENERATOR_VERSION}/tam-{getattr(tam, 'GENERATOR_VERSION', '0')}"
 
 

@@ -56,9 +56,9 @@ def _is_real(value) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
-def _check_unit(value, flag: str) -> float:
+def _check_unit(value, key: str) -> float:
     if not _is_real(value) or not np.isfinite(float(value)) or not 0.0 <= float(value) <= 1.0:
-        raise InputError(f"{flag}: {value!r} is not a number in [0, 1] (allowed: 0..1)")
+        raise InputError(f"{key}: {value!r} is not a number in [0, 1] (allowed: 0..1)", key=key)
     return float(value)
 
 
@@ -67,8 +67,8 @@ def ramp_params(kind, *, width=256, bands=2, threshold=None, softness=0.0) -> di
 
     Returns a dict with ``kind``, ``width``, ``bands`` (1 for specular and
     edge), ``thresholds`` (list of floats, the step positions) and
-    ``softness``. Raises :class:`~hatchgen.errors.InputError` naming the CLI
-    flag on bad input.
+    ``softness``. Raises :class:`~hatchgen.errors.InputError` naming the keyword
+    on bad input (``hatchgen ramp`` names its flag).
 
     Examples
     --------
@@ -79,22 +79,22 @@ def ramp_params(kind, *, width=256, bands=2, threshold=None, softness=0.0) -> di
     >>> ramp_params("toon")
     Traceback (most recent call last):
     ...
-    hatchgen.errors.InputError: --kind: 'toon' is not a ramp kind (allowed: diffuse, specular, edge)
+    hatchgen.errors.InputError: kind: 'toon' is not a ramp kind (allowed: diffuse, specular, edge)
     """
     if kind not in KINDS:
-        raise InputError(f"--kind: {kind!r} is not a ramp kind (allowed: {', '.join(KINDS)})")
+        raise InputError(f"kind: {kind!r} is not a ramp kind (allowed: {', '.join(KINDS)})", key="kind")
     lo, hi = WIDTH_RANGE
     if not _is_int(width) or not lo <= width <= hi:
-        raise InputError(f"--width: {width!r} is out of range (allowed: integers {lo}..{hi})")
+        raise InputError(f"width: {width!r} is out of range (allowed: integers {lo}..{hi})", key="width")
     lo, hi = BANDS_RANGE
     if not _is_int(bands) or not lo <= bands <= hi:
-        raise InputError(f"--bands: {bands!r} is out of range (allowed: integers {lo}..{hi})")
-    softness = _check_unit(softness, "--softness")
+        raise InputError(f"bands: {bands!r} is out of range (allowed: integers {lo}..{hi})", key="bands")
+    softness = _check_unit(softness, "softness")
     if kind != "diffuse":
         t = DEFAULT_THRESHOLD[kind] if threshold is None else threshold
         if not _is_real(t):
-            raise InputError(f"--threshold: {threshold!r} is not a single number in [0, 1] (allowed: 0..1)")
-        return {"kind": kind, "width": int(width), "bands": 1, "thresholds": [_check_unit(t, "--threshold")],
+            raise InputError(f"threshold: {threshold!r} is not a single number in [0, 1] (allowed: 0..1)", key="threshold")
+        return {"kind": kind, "width": int(width), "bands": 1, "thresholds": [_check_unit(t, "threshold")],
                 "softness": softness}
     n = int(bands)
     if threshold is None:
@@ -102,15 +102,14 @@ def ramp_params(kind, *, width=256, bands=2, threshold=None, softness=0.0) -> di
     else:
         values = [threshold] if _is_real(threshold) else list(threshold) if isinstance(threshold, (list, tuple)) else None
         if values is None:
-            raise InputError(f"--threshold: {threshold!r} is not a number or a list of numbers (allowed: 0..1)")
-        thresholds = [_check_unit(v, "--threshold") for v in values]
+            raise InputError(f"threshold: {threshold!r} is not a number or a list of numbers (allowed: 0..1)", key="threshold")
+        thresholds = [_check_unit(v, "threshold") for v in values]
         if len(thresholds) != n - 1:
             raise InputError(
-                f"--threshold: {len(thresholds)} value(s) given for --bands {n} (allowed: exactly {n - 1} "
-                "increasing values, or none for evenly spaced bands)"
-            )
+                f"threshold: {len(thresholds)} value(s) given for bands={n} (allowed: exactly {n - 1} "
+                "increasing values, or none for evenly spaced bands)", key="threshold")
         if any(b <= a for a, b in zip(thresholds, thresholds[1:])):
-            raise InputError(f"--threshold: {thresholds} is not strictly increasing (allowed: increasing values in [0, 1])")
+            raise InputError(f"threshold: {thresholds} is not strictly increasing (allowed: increasing values in [0, 1])", key="threshold")
     return {"kind": kind, "width": int(width), "bands": n, "thresholds": thresholds, "softness": softness}
 
 

@@ -46,40 +46,40 @@ def default_targets(tones: int) -> tuple:
 
 def _check_tones(tones) -> int:
     if isinstance(tones, bool) or not isinstance(tones, (int, np.integer)) or not 2 <= tones <= 16:
-        raise InputError(f"--tones: {tones!r} is not an integer in range (allowed: 2..16)")
+        raise InputError(f"tones: {tones!r} is not an integer in range (allowed: 2..16)", key="tones")
     return int(tones)
 
 
 def _check_args(style, size, tones, targets, mips, seed, supersample):
     if style not in STYLES:
-        raise InputError(f"--style: {style!r} is not a known style (allowed: {'|'.join(STYLES)})")
+        raise InputError(f"style: {style!r} is not a known style (allowed: {'|'.join(STYLES)})", key="style")
     if (isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 32 <= size <= 4096
             or size & (size - 1)):
-        raise InputError(f"--size: {size!r} is not a power of two in range (allowed: 32, 64, ..., 4096)")
+        raise InputError(f"size: {size!r} is not a power of two in range (allowed: 32, 64, ..., 4096)", key="size")
     tones = _check_tones(tones)
     if mips not in MIP_MODES:
-        raise InputError(f"--mips: {mips!r} is not a mip mode (allowed: {'|'.join(MIP_MODES)})")
+        raise InputError(f"mips: {mips!r} is not a mip mode (allowed: {'|'.join(MIP_MODES)})", key="mips")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"--seed: {seed!r} is not an integer >= 0 (allowed: 0, 1, 2, ...)")
+        raise InputError(f"seed: {seed!r} is not an integer >= 0 (allowed: 0, 1, 2, ...)", key="seed")
     if (isinstance(supersample, bool) or not isinstance(supersample, (int, np.integer))
             or not 1 <= supersample <= 8):
-        raise InputError(f"--supersample: {supersample!r} is not an integer in range (allowed: 1..8)")
+        raise InputError(f"supersample: {supersample!r} is not an integer in range (allowed: 1..8)", key="supersample")
     if size * supersample > MAX_CANVAS:
-        raise InputError(f"--supersample: {supersample} with --size {size} needs a {size * supersample} px canvas "
-                         f"(allowed: size × supersample <= {MAX_CANVAS})")
+        raise InputError(f"supersample: {supersample} with size={size} needs a {size * supersample} px canvas "
+                         f"(allowed: size × supersample <= {MAX_CANVAS})", key="supersample")
     if targets is None:
         return int(size), tones, default_targets(tones), int(seed), int(supersample)
     try:
         values = tuple(float(x) for x in targets)
     except (TypeError, ValueError):
-        raise InputError(f"--targets: {targets!r} is not a list of numbers (allowed: {tones} values in [0, 1])") from None
+        raise InputError(f"targets: {targets!r} is not a list of numbers (allowed: {tones} values in [0, 1])", key="targets") from None
     text = ",".join(f"{x:g}" for x in values)
     if len(values) != tones:
-        raise InputError(f"--targets: {text} has {len(values)} values for {tones} tones (allowed: exactly --tones values)")
+        raise InputError(f"targets: {text} has {len(values)} values for {tones} tones (allowed: one value per tone)", key="targets")
     if not all(np.isfinite(values)) or min(values) < 0 or max(values) > 1:
-        raise InputError(f"--targets: {text} has values outside [0, 1] (allowed: darkness in [0, 1])")
+        raise InputError(f"targets: {text} has values outside [0, 1] (allowed: darkness in [0, 1])", key="targets")
     if any(b <= a for a, b in zip(values, values[1:])):
-        raise InputError(f"--targets: {text} is not strictly increasing (allowed: increasing darkness, lightest first)")
+        raise InputError(f"targets: {text} is not strictly increasing (allowed: increasing darkness, lightest first)", key="targets")
     return int(size), tones, values, int(seed), int(supersample)
 
 

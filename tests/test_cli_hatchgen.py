@@ -221,3 +221,19 @@ def test_real_atlas_byte_identical_across_processes(tmp_path):
             assert pa.read_bytes() == pb.read_bytes(), rel
     proc = run("measure", "a/crosshatch.json", "--json", cwd=tmp_path)
     assert proc.returncode == 0 and json.loads(proc.stdout)["monotone"] is True
+
+
+def test_library_errors_name_keywords_and_the_cli_names_its_flags(tmp_path, capsys):
+    from hatchgen.errors import InputError
+    from hatchgen.tam import make_atlas
+
+    with pytest.raises(InputError) as exc:
+        make_atlas("crosshatch", size=4096, supersample=8)
+    assert str(exc.value).startswith("supersample: 8 with size=4096 needs") and exc.value.key == "supersample"
+    assert main(["atlas", "--size", "4096", "--supersample", "8", "--out", str(tmp_path / "a")]) == 2
+    assert capsys.readouterr().err.strip() == ("hatchgen: error: --supersample: 8 with --size 4096 needs a 32768 px "
+                                               "canvas (allowed: size × supersample <= 16384)")
+    assert main(["ramp", "--kind", "diffuse", "--bands", "3", "--threshold", "0.5", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == ("hatchgen: error: --threshold: 1 value(s) given for --bands 3 (allowed: "
+                                               "exactly 2 increasing values, or none for evenly spaced bands)")
+    assert list(tmp_path.iterdir()) == []

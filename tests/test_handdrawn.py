@@ -149,7 +149,7 @@ def test_a_strip_split_equals_the_separate_tiles(tmp_path):
     b, _ = import_tones([tmp_path / f"t{k}.png" for k in range(4)], tones=3, name="s")
     for la, lb in zip(a.levels, b.levels):
         np.testing.assert_array_equal(la, lb)
-    with pytest.raises(InputError, match="--split: 3 does not divide the width 128"):
+    with pytest.raises(InputError, match="split: 3 does not divide the width 128"):
         import_tones([tmp_path / "strip.png"], split=3)
 
 
@@ -265,8 +265,8 @@ def test_any_binary_set_gives_a_monotone_atlas(n_images, tones, seed, contrast):
 
 def test_bad_options_raise_input_errors():
     images = stroke_set(0)
-    for kwargs, match in [({"tones": 1}, "--tones"), ({"size": 100}, "--size"), ({"size": 8}, "--size"),
-                          ({"targets": (0.1, 0.2)}, "--targets"), ({"tones": 2, "targets": (0.5, 0.2)}, "--targets")]:
+    for kwargs, match in [({"tones": 1}, "^tones: "), ({"size": 100}, "^size: "), ({"size": 8}, "^size: "),
+                          ({"targets": (0.1, 0.2)}, "^targets: "), ({"tones": 2, "targets": (0.5, 0.2)}, "^targets: ")]:
         with pytest.raises(InputError, match=match):
             import_tones(images, **kwargs)
     with pytest.raises(InputError, match="found 1 tone image"):

@@ -114,11 +114,11 @@ def test_failure_leaves_no_partial_output(tmp_path, monkeypatch):
 
 def test_write_errors(tmp_path):
     (tmp_path / "file").write_text("x")
-    with pytest.raises(InputError, match="--out"):
+    with pytest.raises(InputError, match="^out_dir: "):
         write_atlas(synthetic_atlas(), tmp_path / "file")
-    with pytest.raises(InputError, match="--name"):
+    with pytest.raises(InputError, match="^name: "):
         write_atlas(synthetic_atlas(), tmp_path, name="../evil")
-    with pytest.raises(InputError, match="--name"):
+    with pytest.raises(InputError, match="^name: "):
         write_atlas(synthetic_atlas(), tmp_path, name=".hidden")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
 

@@ -145,7 +145,7 @@ def test_load_ramp_cached(tmp_path):
     npy.write_bytes(b"garbage")
     np.testing.assert_array_equal(presets.load_ramp("diffuse", bands=3, width=64, cache_dir=tmp_path), ramp)
     assert len(presets.GENERATED) == before + 2
-    with pytest.raises(InputError, match="--softness"):
+    with pytest.raises(InputError, match="^softness: "):
         presets.load_ramp("edge", softness=3, cache_dir=tmp_path)
 
 

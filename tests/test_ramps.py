@@ -73,27 +73,27 @@ def test_small_softness_anti_aliases_the_step_texel():
     assert ramp[4] == 0 and ramp[6] == 255 and 0 < ramp[5] < 255
 
 
-@pytest.mark.parametrize("kwargs, flag", [
-    ({"kind": "toon"}, "--kind"),
-    ({"kind": "diffuse", "width": 1}, "--width"),
-    ({"kind": "diffuse", "width": 4097}, "--width"),
-    ({"kind": "diffuse", "width": 2.5}, "--width"),
-    ({"kind": "diffuse", "bands": 0}, "--bands"),
-    ({"kind": "diffuse", "bands": 257}, "--bands"),
-    ({"kind": "diffuse", "threshold": 1.5}, "--threshold"),
-    ({"kind": "edge", "threshold": -0.1}, "--threshold"),
-    ({"kind": "specular", "threshold": float("nan")}, "--threshold"),
-    ({"kind": "diffuse", "bands": 3, "threshold": 0.5}, "--threshold"),
-    ({"kind": "diffuse", "bands": 3, "threshold": [0.6, 0.4]}, "--threshold"),
-    ({"kind": "diffuse", "softness": 1.01}, "--softness"),
-    ({"kind": "diffuse", "softness": -0.5}, "--softness"),
+@pytest.mark.parametrize("kwargs, key", [
+    ({"kind": "toon"}, "kind"),
+    ({"kind": "diffuse", "width": 1}, "width"),
+    ({"kind": "diffuse", "width": 4097}, "width"),
+    ({"kind": "diffuse", "width": 2.5}, "width"),
+    ({"kind": "diffuse", "bands": 0}, "bands"),
+    ({"kind": "diffuse", "bands": 257}, "bands"),
+    ({"kind": "diffuse", "threshold": 1.5}, "threshold"),
+    ({"kind": "edge", "threshold": -0.1}, "threshold"),
+    ({"kind": "specular", "threshold": float("nan")}, "threshold"),
+    ({"kind": "diffuse", "bands": 3, "threshold": 0.5}, "threshold"),
+    ({"kind": "diffuse", "bands": 3, "threshold": [0.6, 0.4]}, "threshold"),
+    ({"kind": "diffuse", "softness": 1.01}, "softness"),
+    ({"kind": "diffuse", "softness": -0.5}, "softness"),
 ])
-def test_validation_names_the_flag(kwargs, flag):
+def test_validation_names_the_keyword(kwargs, key):
     kind = kwargs.pop("kind")
     with pytest.raises(InputError) as exc:
         make_ramp(kind, **kwargs)
     msg = str(exc.value)
-    assert msg.startswith(flag + ":") and "allowed" in msg and "\n" not in msg
+    assert msg.startswith(key + ":") and exc.value.key == key and "allowed" in msg and "\n" not in msg
 
 
 def test_ramp_params_canonical():

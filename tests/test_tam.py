@@ -113,37 +113,37 @@ def test_default_targets():
 
 
 @pytest.mark.parametrize(
-    "kwargs, flag",
+    "kwargs, key",
     [
-        ({"style": "watercolor"}, "--style"),
-        ({"size": 100}, "--size"),
-        ({"size": 16}, "--size"),
-        ({"size": 8192}, "--size"),
-        ({"size": 64.0}, "--size"),
-        ({"tones": 1}, "--tones"),
-        ({"tones": 17}, "--tones"),
-        ({"tones": 3, "targets": (0.1, 0.2)}, "--targets"),
-        ({"tones": 3, "targets": (0.1, 0.1, 0.2)}, "--targets"),
-        ({"tones": 3, "targets": (0.3, 0.2, 0.4)}, "--targets"),
-        ({"tones": 2, "targets": (-0.1, 0.5)}, "--targets"),
-        ({"tones": 2, "targets": (0.5, 1.5)}, "--targets"),
-        ({"tones": 2, "targets": (0.1, float("nan"))}, "--targets"),
-        ({"tones": 2, "targets": ("a", "b")}, "--targets"),
-        ({"mips": "gauss"}, "--mips"),
-        ({"supersample": 0}, "--supersample"),
-        ({"supersample": 9}, "--supersample"),
-        ({"size": 4096, "supersample": 8}, "--supersample"),
-        ({"seed": -1}, "--seed"),
-        ({"seed": 1.5}, "--seed"),
+        ({"style": "watercolor"}, "style"),
+        ({"size": 100}, "size"),
+        ({"size": 16}, "size"),
+        ({"size": 8192}, "size"),
+        ({"size": 64.0}, "size"),
+        ({"tones": 1}, "tones"),
+        ({"tones": 17}, "tones"),
+        ({"tones": 3, "targets": (0.1, 0.2)}, "targets"),
+        ({"tones": 3, "targets": (0.1, 0.1, 0.2)}, "targets"),
+        ({"tones": 3, "targets": (0.3, 0.2, 0.4)}, "targets"),
+        ({"tones": 2, "targets": (-0.1, 0.5)}, "targets"),
+        ({"tones": 2, "targets": (0.5, 1.5)}, "targets"),
+        ({"tones": 2, "targets": (0.1, float("nan"))}, "targets"),
+        ({"tones": 2, "targets": ("a", "b")}, "targets"),
+        ({"mips": "gauss"}, "mips"),
+        ({"supersample": 0}, "supersample"),
+        ({"supersample": 9}, "supersample"),
+        ({"size": 4096, "supersample": 8}, "supersample"),
+        ({"seed": -1}, "seed"),
+        ({"seed": 1.5}, "seed"),
     ],
 )
-def test_bad_input_names_the_flag(kwargs, flag):
+def test_bad_input_names_the_keyword(kwargs, key):
     kwargs = {"style": "crosshatch", "size": 32, **kwargs}
     style = kwargs.pop("style")
     with pytest.raises(InputError) as exc:
         make_atlas(style, **kwargs)
     msg = str(exc.value)
-    assert msg.startswith(flag + ":") and "allowed" in msg and "\n" not in msg
+    assert msg.startswith(key + ":") and exc.value.key == key and "allowed" in msg and "\n" not in msg
 
 
 @st.composite

@@ -5,7 +5,7 @@ import importlib
 
 import click
 
-from hatchgen.errors import run_cli
+from hatchgen.errors import InputError, run_cli
 
 # name -> (module, attribute, one-line help)
 COMMANDS = {
@@ -30,6 +30,20 @@ class LazyGroup(click.Group):
     def __init__(self, *args, commands_map=None, **kwargs):
         super().__init__(*args, **kwargs)
         self._lazy = dict(commands_map or {})
+
+    def invoke(self, ctx):
+        """Run the subcommand; a library error about a keyword is renamed to the command's flag for it."""
+        try:
+            return super().invoke(ctx)
+        except InputError as exc:
+            command = self.get_command(ctx, ctx.invoked_subcommand) if ctx.invoked_subcommand else None
+            if command is None:
+                raise
+            names = {p.name: max(p.opts, key=len) for p in command.params if isinstance(p, click.Option)}
+            renamed = exc.renamed(names)
+            if renamed is exc:
+                raise
+            raise renamed from exc
 
     def list_commands(self, ctx):
         return sorted(set(super().list_commands(ctx)) | set(self._lazy))

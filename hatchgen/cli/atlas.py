@@ -98,8 +98,8 @@ def atlas(style, size, tones, targets, mips, seed, supersample, name, out_dir):
     t0 = time.perf_counter()
     validate_atlas_args(style, size, tones, mips, seed, supersample)
     target_values = parse_targets(targets, tones)
-    name = check_name(style if name is None else name)
-    precheck_out_dir(out_dir)
+    name = check_name(style if name is None else name, what="--name")
+    precheck_out_dir(out_dir, what="--out")
     from hatchgen.tam import make_atlas
 
     result = make_atlas(style, size=size, tones=tones, targets=target_values, mips=mips, seed=seed,

@@ -51,7 +51,7 @@ def bench(quick, out_dir, styles, repeats, seed):
         raise InputError(f"--repeats: {repeats} is out of range (allowed: 1..20)")
     if seed < 0:
         raise InputError(f"--seed: {seed} is negative (allowed: 0, 1, 2, ...)")
-    out = check_writable_dir(Path(out_dir))
+    out = check_writable_dir(Path(out_dir), what="--out")
     info = machine_info(gl_renderer="n/a")
     rows = run_atlas_sweep(styles=chosen, sizes=QUICK_SIZES if quick else FULL_SIZES, repeats=repeats, seed=seed)
     notes = ["quick sweep (sizes 128, 256, 512)" if quick else "full sweep (sizes 128..2048)"]

@@ -99,8 +99,8 @@ def import_(sources, name, tones, split, size, targets, contrast_levels, nest, s
     from hatchgen.handdrawn import import_tones
     from hatchgen.io.png_json import check_name, dumps_json, jsonable, precheck_out_dir, write_atlas
 
-    check_name(name)
-    out = precheck_out_dir(Path(out_dir))
+    check_name(name, what="--name")
+    out = precheck_out_dir(Path(out_dir), what="--out")
     _check_paths(sources, out, name)
     atlas, report = import_tones(list(sources), tones=tones, targets=parse_targets(targets), size=size,
                                  split=split, contrast_levels=contrast_levels, seamless=seamless, nested=nest,

@@ -53,20 +53,20 @@ def default_targets(tones: int) -> tuple:
 
 def _check_options(tones, targets, size):
     if isinstance(tones, bool) or not isinstance(tones, (int, np.integer)) or not 2 <= tones <= 16:
-        raise InputError(f"--tones: {tones!r} is out of range (allowed: 2..16)")
+        raise InputError(f"tones: {tones!r} is out of range (allowed: 2..16)", key="tones")
     if size is not None:
         if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size & (size - 1) \
                 or not MIN_SIZE <= size <= MAX_SIZE:
-            raise InputError(f"--size: {size!r} is not a power of two in {MIN_SIZE}..{MAX_SIZE}")
+            raise InputError(f"size: {size!r} is not a power of two in {MIN_SIZE}..{MAX_SIZE}", key="size")
     if targets is None:
         return tuple(default_targets(int(tones)))
     targets = tuple(float(x) for x in targets)
     if len(targets) != tones:
-        raise InputError(f"--targets: {len(targets)} values given for {tones} tones (allowed: one per tone)")
+        raise InputError(f"targets: {len(targets)} values given for {tones} tones (allowed: one per tone)", key="targets")
     if not all(np.isfinite(targets)) or min(targets) < 0 or max(targets) > 1 or \
             any(b <= a for a, b in zip(targets, targets[1:])):
-        raise InputError(f"--targets: {','.join(f'{x:g}' for x in targets)} "
-                         "(allowed: strictly increasing values in 0..1)")
+        raise InputError(f"targets: {','.join(f'{x:g}' for x in targets)} "
+                         "(allowed: strictly increasing values in 0..1)", key="targets")
     return targets
 
 

@@ -9,7 +9,7 @@ Accepted: any single-frame image Pillow reads, in modes ``1``, ``L``, ``LA``,
 ``YCbCr``, ``I;16`` (and its byte orders), ``I`` (read as 16-bit data, the way
 Pillow opens 16-bit PNG and TIFF files) and ``F`` (read as 0..1, or 0..255 when
 its maximum exceeds 1). Alpha is composited over white paper. Colour is read as
-:func:`hatchgen.pixels.brightness` (Rec. 709 luma; gray images are unaffected). Animated images (more than
+:func:`hatchgen.pixels.brightness` (Rec. 601 luma, the weights of Pillow's own ``L`` conversion). Animated images (more than
 one frame) are refused: which frame is "the" tone is a guess this tool does not
 make.
 """
@@ -197,10 +197,10 @@ def split_strip(luminance: np.ndarray, tiles: int, *, name: str = "strip") -> li
     h, w = luminance.shape
     axis, length, word = (1, w, "width") if w >= h else (0, h, "height")
     if tiles < 2:
-        raise InputError(f"--split: {tiles} is too few tiles (allowed: 2 or more)")
+        raise InputError(f"split: {tiles} is too few tiles (allowed: 2 or more)", key="split")
     if length % tiles:
-        raise InputError(f"--split: {tiles} does not divide the {word} {length} of {name} "
-                         f"(allowed: a divisor of {length})")
+        raise InputError(f"split: {tiles} does not divide the {word} {length} of {name} "
+                         f"(allowed: a divisor of {length})", key="split")
     return list(np.split(luminance, tiles, axis=axis))
 
 
@@ -253,7 +253,7 @@ def load_sources(sources, *, split: int | None = None) -> tuple[list[np.ndarray]
             infos.append(info)
     if split is not None:
         if len(arrays) != 1:
-            raise InputError(f"--split: {split} needs exactly one strip image, got {len(arrays)} images")
+            raise InputError(f"split: {split} needs exactly one strip image, got {len(arrays)} images", key="split")
         name = infos[0]["file"]
         tiles = split_strip(arrays[0], int(split), name=infos[0]["path"])
         infos = [dict(infos[0], file=f"{name}#{k}", path=f"{infos[0]['path']}#{k}", size=[t.shape[1], t.shape[0]])

@@ -16,17 +16,17 @@ from hatchgen.errors import InputError
 __all__ = ["atomic_write_bytes", "staging_dir", "check_writable_dir"]
 
 
-def check_writable_dir(path: Path, *, what: str = "--out") -> Path:
+def check_writable_dir(path: Path, *, what: str = "path") -> Path:
     """Create ``path`` if needed and check it can be written; raise InputError if not."""
     path = Path(path)
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"{what}: cannot create directory '{path}' ({exc.strerror or exc})") from None
+        raise InputError(f"{what}: cannot create directory '{path}' ({exc.strerror or exc})", key=what) from None
     if not path.is_dir():
-        raise InputError(f"{what}: '{path}' is not a directory")
+        raise InputError(f"{what}: '{path}' is not a directory", key=what)
     if not os.access(path, os.W_OK | os.X_OK):
-        raise InputError(f"{what}: directory '{path}' is not writable")
+        raise InputError(f"{what}: directory '{path}' is not writable", key=what)
     return path
 
 
@@ -72,7 +72,7 @@ def _probe_writable(parent: Path) -> bool:
     return True
 
 
-def check_output_file(path, *, what: str = "--out", suffixes=(".png",), inputs=()) -> Path:
+def check_output_file(path, *, what: str = "path", suffixes=(".png",), inputs=()) -> Path:
     """Check an output file path before any work is done; raise InputError if it cannot be written.
 
     The directory must exist and be writable, the suffix must be one of ``suffixes``
@@ -87,23 +87,23 @@ def check_output_file(path, *, what: str = "--out", suffixes=(".png",), inputs=(
     >>> check_output_file(d / "a.txt")
     Traceback (most recent call last):
     ...
-    hatchgen.errors.InputError: --out: 'a.txt' is not a .png file name (allowed: *.png)
+    hatchgen.errors.InputError: path: 'a.txt' is not a .png file name (allowed: *.png)
     """
     path = Path(path)
     allowed = ", ".join(f"*{s}" for s in suffixes)
     if path.suffix.lower() not in suffixes:
-        raise InputError(f"{what}: {path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})")
+        raise InputError(f"{what}: {path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})", key=what)
     parent = path.parent if str(path.parent) else Path(".")
     if parent.exists() and not parent.is_dir():
-        raise InputError(f"{what}: '{parent}' is not a directory (allowed: a file in an existing, writable directory)")
+        raise InputError(f"{what}: '{parent}' is not a directory (allowed: a file in an existing, writable directory)", key=what)
     if not parent.is_dir():
-        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: a file in an existing, writable directory)")
+        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: a file in an existing, writable directory)", key=what)
     if path.is_dir():
-        raise InputError(f"{what}: '{path}' is a directory (allowed: a file name)")
+        raise InputError(f"{what}: '{path}' is a directory (allowed: a file name)", key=what)
     if not _probe_writable(parent) or (path.exists() and not os.access(path, os.W_OK)):
-        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)")
+        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)", key=what)
     target = path.resolve()
     for item in inputs:
         if item is not None and Path(item).resolve() == target:
-            raise InputError(f"{what}: '{path}' is also an input (allowed: a path that is not read by this command)")
+            raise InputError(f"{what}: '{path}' is also an input (allowed: a path that is not read by this command)", key=what)
     return path

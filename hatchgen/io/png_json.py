@@ -95,17 +95,16 @@ def encode_png(array: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def check_name(name: str, *, what: str = "--name") -> str:
+def check_name(name: str, *, what: str = "name") -> str:
     """A file stem: letters, digits, ``_ . -``, not starting with a dot, at most 100 characters."""
     if not isinstance(name, str) or not _NAME_RE.match(name) or name.endswith(".json"):
         raise InputError(
             f"{what}: {name!r} is not a valid file name (allowed: letters, digits, '_', '-', '.', "
-            "starting with a letter or digit, up to 100 characters)"
-        )
+            "starting with a letter or digit, up to 100 characters)", key=what)
     return name
 
 
-def precheck_out_dir(path, *, what: str = "--out") -> Path:
+def precheck_out_dir(path, *, what: str = "path") -> Path:
     """Check, without creating anything, that ``path`` is or can become a writable directory."""
     path = Path(path)
     probe = path
@@ -114,11 +113,11 @@ def precheck_out_dir(path, *, what: str = "--out") -> Path:
             break
         probe = probe.parent
     if probe == path and path.exists() and not path.is_dir():
-        raise InputError(f"{what}: '{path}' is a file, not a directory (allowed: a directory path)")
+        raise InputError(f"{what}: '{path}' is a file, not a directory (allowed: a directory path)", key=what)
     if not probe.is_dir():
-        raise InputError(f"{what}: '{probe}' is not a directory, cannot create '{path}' (allowed: a directory path)")
+        raise InputError(f"{what}: '{probe}' is not a directory, cannot create '{path}' (allowed: a directory path)", key=what)
     if not os.access(probe, os.W_OK | os.X_OK):
-        raise InputError(f"{what}: directory '{probe}' is not writable (allowed: a writable directory)")
+        raise InputError(f"{what}: directory '{probe}' is not writable (allowed: a writable directory)", key=what)
     return path
 
 
@@ -165,7 +164,7 @@ def _swap_dir(new: Path, target: Path, aside: Path) -> None:
             import shutil
 
             shutil.rmtree(aside, ignore_errors=True)
-    raise InputError(f"--out: could not replace '{target}' (another process keeps writing it)")
+    raise InputError(f"out_dir: could not replace '{target}' (another process keeps writing it)", key="out_dir")
 
 
 def write_atlas(atlas, out_dir, *, name=None) -> Path:
@@ -197,7 +196,7 @@ def write_atlas(atlas, out_dir, *, name=None) -> Path:
     from hatchgen.io.ktx2 import encode_ktx2
 
     name = check_name(atlas.name if name is None else name)
-    out_dir = check_writable_dir(Path(out_dir))
+    out_dir = check_writable_dir(Path(out_dir), what="out_dir")
     jobs = [(f"{name}/tone{t}_level{lv}.png", atlas.levels[lv][t])
             for t in range(atlas.tones) for lv in range(atlas.n_levels)]
     jobs.append((f"{name}_strip.png", strip(atlas, 0)))
@@ -214,7 +213,7 @@ def write_atlas(atlas, out_dir, *, name=None) -> Path:
             for rel in (f"{name}_strip.png", f"{name}.ktx2", f"{name}.json"):
                 os.replace(stage / rel, out_dir / rel)
     except OSError as exc:
-        raise InputError(f"--out: cannot write atlas to '{out_dir}' ({exc.strerror or exc})") from None
+        raise InputError(f"out_dir: cannot write atlas to '{out_dir}' ({exc.strerror or exc})", key="out_dir") from None
     return out_dir / f"{name}.json"
 
 

@@ -48,9 +48,9 @@ def write_ramp(out_dir, kind, *, name=None, **options) -> Path:
 
     params = ramp_params(kind, **options)
     name = check_name(kind if name is None else name)
-    precheck_out_dir(out_dir)
+    precheck_out_dir(out_dir, what="out_dir")
     values = make_ramp(kind, **options)
-    out = check_writable_dir(Path(out_dir))
+    out = check_writable_dir(Path(out_dir), what="out_dir")
     files = ((f"{name}.png", encode_png(values[None, :])), (f"{name}.json", dumps_json(ramp_sidecar(params, f"{name}.png"))))
     try:
         with staging_dir(out) as stage:
@@ -60,5 +60,5 @@ def write_ramp(out_dir, kind, *, name=None, **options) -> Path:
             for fname, _ in files:
                 os.replace(stage / fname, out / fname)
     except OSError as exc:
-        raise InputError(f"--out: cannot write to '{out}' ({exc.strerror or exc})") from None
+        raise InputError(f"out_dir: cannot write to '{out}' ({exc.strerror or exc})", key="out_dir") from None
     return out / f"{name}.png"

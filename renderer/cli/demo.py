@@ -45,7 +45,7 @@ def main(argv=None) -> int:
     from renderer.scene import load_scene
 
     try:
-        out = check_writable_dir(Path(args.out))
+        out = check_writable_dir(Path(args.out), what="--out")
         base = load_scene(SCENE, overrides={"output.size": [args.size, args.size]})
         renderer = Renderer()
     except InputError as exc:

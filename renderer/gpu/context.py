@@ -67,7 +67,7 @@ def create_context(*, backend: str = "egl", require: int = 450, window: bool = F
         except Exception as exc:
             raise GLContextError(f"GL context: no current window context ({' '.join(str(exc).split())})") from None
     if backend != "egl":
-        raise InputError(f"--backend: {backend!r} is not supported (allowed: egl)")
+        raise InputError(f"backend: {backend!r} is not supported (allowed: egl)", key="backend")
     egl, gl = _library("EGL", libegl), _library("GL", libgl)
     kwargs = {k: v for k, v in (("libegl", libegl), ("libgl", libgl)) if v}
     try:

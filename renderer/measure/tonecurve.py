@@ -2,7 +2,7 @@
 
 Pure numpy (plus :func:`scipy.stats.spearmanr`); no GL. Inputs are a G-buffer's
 ``lighting`` (H, W) in [0, 1], the object ``mask`` (H, W) bool and the rendered
-``brightness`` (H, W) in [0, 1] (:func:`hatchgen.pixels.brightness` of an RGB frame: Rec. 709 luma).
+``brightness`` (H, W) in [0, 1] (:func:`hatchgen.pixels.brightness` of an RGB frame: Rec. 601 luma).
 
 Definitions
 -----------

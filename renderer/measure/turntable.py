@@ -1,7 +1,7 @@
 """Turntable frames (the camera orbits the mesh about the Y axis) and a temporal flicker metric.
 
 Flicker is measured on *windowed brightness*: :func:`hatchgen.pixels.brightness`
-(Rec. 709 luma, in [0, 1]) averaged over ``window`` x ``window`` pixel blocks, so that hatching
+(Rec. 601 luma, in [0, 1]) averaged over ``window`` x ``window`` pixel blocks, so that hatching
 strokes moving smoothly across a block do not count, while tones that pop,
 crawl or shimmer between frames do.
 
@@ -50,7 +50,7 @@ def turntable_scenes(scene, *, frames: int, degrees: float = 360.0) -> list:
     from hatchgen.errors import InputError
 
     if not isinstance(frames, int) or frames < 1:
-        raise InputError(f"--frames: {frames!r} is not a positive integer (allowed: 1, 2, ...)")
+        raise InputError(f"frames: {frames!r} is not a positive integer (allowed: 1, 2, ...)", key="frames")
     step = math.radians(float(degrees)) / frames
     phi0 = scene.camera.phi
     return [scene.replace(**{"camera.phi": phi0 + k * step}) for k in range(frames)]
