@@ -112,6 +112,7 @@ class Renderer:
         self._programs: dict = {}       # (vertex, fragment) GLSL -> program
         self._meshes: dict = {}         # (source, tessellation) -> Mesh
         self._mesh_buffers = PerObject()  # Mesh -> {"faces" | "parts": (vbo, ibo, count, PerObject program -> VAO)}
+        self._views = PerObject()         # Mesh -> {(theta, phi): default view or None} ([camera].auto)
         self._textures = TextureCache()
         self._framebuffers: dict = {}   # see renderer.gpu.frame
         self._passes = None             # renderer.gpu.edges.ExtraPasses, made when a scene asks for a pass
@@ -148,6 +149,7 @@ class Renderer:
             ibo.release()
         if self._passes is not None:
             self._passes.forget(mesh)
+        self._views.pop(mesh)
         self._meshes = {k: m for k, m in self._meshes.items() if m is not mesh}
 
     # -- resources -------------------------------------------------------
@@ -155,11 +157,30 @@ class Renderer:
         """The scene's :class:`renderer.meshes.Mesh` (cached by source and tessellation)."""
         from renderer.meshes import load_mesh
 
-        key = (scene.mesh.source, scene.mesh.tessellation)
+        key = (scene.mesh.source, scene.mesh.tessellation, scene.mesh.crease_angle)
         if key not in self._meshes:
             self._meshes[key] = load_mesh(scene.mesh.source, base_dir=scene.base_dir,
-                                          tessellation=scene.mesh.tessellation)
+                                          tessellation=scene.mesh.tessellation, crease_angle=scene.mesh.crease_angle)
         return self._meshes[key]
+
+    def framed(self, scene: Scene, mesh) -> tuple:
+        """``(scene, notes)``: with ``[camera].auto``, the camera turned toward a model it would see edge-on
+        (:func:`renderer.meshes.framing.default_view`, cached per mesh and view); else ``scene`` as it is."""
+        if not scene.camera.auto:
+            return scene, []
+        import dataclasses
+
+        from renderer.meshes.framing import default_view
+
+        key = (scene.camera.theta, scene.camera.phi)
+        views = self._views.get(mesh, dict)
+        if key not in views:
+            views[key] = default_view(mesh.positions, mesh.faces, theta=scene.camera.theta, phi=scene.camera.phi)
+        view = views[key]
+        if view is None:
+            return scene, []
+        camera = dataclasses.replace(scene.camera, theta=view["theta"], phi=view["phi"], auto=False)
+        return dataclasses.replace(scene, camera=camera), [view["note"]]
 
     def sources(self, scene: Scene, *, fragment: str | None = None, atlas=None) -> tuple:
         """(vertex, fragment) GLSL the scene's program is built from (composed, not compiled).
@@ -217,8 +238,9 @@ class Renderer:
 
         ctx = self.ctx
         mesh = mesh if mesh is not None else self.mesh(scene)
+        scene, view_notes = self.framed(scene, mesh)
         setup = camera_setup(scene)
-        self.notes = list(getattr(mesh, "notes", [])) + setup["notes"]
+        self.notes = list(getattr(mesh, "notes", [])) + view_notes + setup["notes"]
         order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
         draw, resolve = frame.color_targets(ctx, self._framebuffers, size,
@@ -291,6 +313,7 @@ class Renderer:
 
         ctx = self.ctx
         mesh = mesh if mesh is not None else self.mesh(scene)
+        scene = self.framed(scene, mesh)[0]
         setup = camera_setup(scene)
         program = self._program(scene, "gbuffer")
         bind_scene(program, scene, "gbuffer", setup, self._scene_textures(scene))
@@ -339,7 +362,7 @@ class Renderer:
             self._passes.release()
         frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._programs, self._meshes, self._sources, self._framebuffers = {}, {}, {}, {}
-        self._mesh_buffers, self._passes = PerObject(), None
+        self._mesh_buffers, self._views, self._passes = PerObject(), PerObject(), None
 
 
 def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:
