@@ -188,13 +188,8 @@ class Renderer:
         ``atlas`` (a :class:`hatchgen.atlas.Atlas`) replaces the scene's own, as in :meth:`draw`.
         """
         fragment = fragment or scene.style.shader
-        features = set(effects(scene))
-        values = {}
-        if fragment == "gbuffer":
-            features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
-        elif "MODE_ARRAY" in features:
-            tones = self._scene_textures(scene, atlas).atlas().tones
-            values = {"TONE_COUNT": f"{float(tones):.1f}", "TONE_LAYERS": f"{float(gt.packed_layer_count(tones)):.1f}"}
+        features, values = gp.scene_program_features(
+            scene, fragment, tones=lambda: self._scene_textures(scene, atlas).atlas().tones)
         key = (fragment, frozenset(features), tuple(sorted(values.items())))
         if key not in self._sources:  # composing reads the shader files: once per feature set, not per frame
             self._sources[key] = gp.program_sources(fragment, features, values)
