@@ -10,6 +10,8 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+
+from hatchgen.pixels import brightness
 import pytest
 from PIL import Image
 
@@ -88,7 +90,7 @@ def _curve(renders, name, window):
     mask = (lit[..., 3] == 255) & (image[..., 3] == 255)
     assert mask.sum() > 0.4 * SIZE * SIZE
     lighting = _srgb_to_linear(lit[..., 0] / 255.0)
-    return tc.tone_curve(lighting, tc.brightness(image[..., :3]), mask, window=window)
+    return tc.tone_curve(lighting, brightness(image[..., :3]), mask, window=window)
 
 
 def _window(renders, renderer):

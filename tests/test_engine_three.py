@@ -11,6 +11,8 @@ import os
 from pathlib import Path
 
 import numpy as np
+
+from hatchgen.pixels import brightness
 import pytest
 from scipy.ndimage import binary_erosion
 
@@ -77,7 +79,7 @@ def _three_curve(pages, window):
     mask = ~np.all(lighting == (255, 0, 0), axis=-1)
     assert mask.sum() > 0.4 * SIZE * SIZE
     assert np.array_equal(mask, ~np.all(hatching == (255, 0, 0), axis=-1)), "the two renders cover different pixels"
-    return tc.tone_curve(lighting[..., 0] / 255.0, tc.brightness(hatching), mask, window=window)
+    return tc.tone_curve(lighting[..., 0] / 255.0, brightness(hatching), mask, window=window)
 
 
 def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):

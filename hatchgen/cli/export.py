@@ -60,13 +60,14 @@ def export(atlas_spec, engine, out_dir, size, tones, seed, bands, name):
     from hatchgen.cli.atlas import validate_atlas_args
     from hatchgen.export import export_files, write_export
     from hatchgen.io.png_json import check_name, precheck_out_dir
+    from hatchgen.names import STYLES
     from hatchgen.presets import load_atlas
 
     band_counts = parse_bands(bands)
-    validate_atlas_args("crosshatch", size, tones, "strokes", seed, 2)
+    validate_atlas_args(STYLES[0], size, tones, "strokes", seed, 2)  # checks size, tones, seed (any style)
     if name is not None:
-        check_name(name)
-    precheck_out_dir(out_dir)
+        check_name(name, what="--name")
+    precheck_out_dir(out_dir, what="--out")
     atlas = load_atlas(atlas_spec, size=size, tones=tones, seed=seed, what="ATLAS")
     options = {"name": name}
     if engine == "three":

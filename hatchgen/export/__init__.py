@@ -44,7 +44,7 @@ def write_export(out_dir, files: dict, *, last: str) -> list:
     """
     from hatchgen.io.atomic import check_writable_dir, staging_dir
 
-    out = check_writable_dir(Path(out_dir))
+    out = check_writable_dir(Path(out_dir), what="out_dir")
     order = sorted(f for f in files if f != last) + [last]
     written = []
     with staging_dir(out) as stage:
