@@ -35,6 +35,7 @@ from renderer.gpu.cache import PerObject
 from renderer.gpu.context import make_current
 from renderer.gpu.scene_textures import SceneTextures, TextureCache
 from renderer.scene import Scene, effects
+from renderer.scene.effects import aa_method
 
 __all__ = ["Renderer", "render", "camera_setup", "renderer_or_new"]
 
@@ -116,6 +117,7 @@ class Renderer:
         self._textures = TextureCache()
         self._framebuffers: dict = {}   # see renderer.gpu.frame
         self._passes = None             # renderer.gpu.edges.ExtraPasses, made when a scene asks for a pass
+        self._edge_resolve = None       # renderer.gpu.aa_edge.EdgeResolve, made when a scene asks for aa = "edge"
         self.notes: list = []
 
     def __enter__(self) -> "Renderer":
@@ -134,9 +136,10 @@ class Renderer:
         out = {"programs": len(self._programs), "buffers": 2 * len(entries),
                "vertex_arrays": sum(len(vaos) for *_, vaos in entries),
                "textures": self._textures.texture_count(), "framebuffers": len(fbos)}
-        if self._passes is not None:
-            for kind, n in self._passes.stats().items():
-                out[kind] += n
+        for extra in (self._passes, self._edge_resolve):
+            if extra is not None:
+                for kind, n in extra.stats().items():
+                    out[kind] += n
         return out
 
     def forget(self, mesh) -> None:
@@ -147,8 +150,9 @@ class Renderer:
                 vao.release()
             vbo.release()
             ibo.release()
-        if self._passes is not None:
-            self._passes.forget(mesh)
+        for extra in (self._passes, self._edge_resolve):
+            if extra is not None:
+                extra.forget(mesh)
         self._views.pop(mesh)
         self._meshes = {k: m for k, m in self._meshes.items() if m is not mesh}
 
@@ -238,8 +242,14 @@ class Renderer:
         self.notes = list(getattr(mesh, "notes", [])) + view_notes + setup["notes"]
         order, items = self._draw_items(scene, mesh)  # one draw call per mesh part (one in all without parts)
         size = tuple(scene.output.size)
-        draw, resolve = frame.color_targets(ctx, self._framebuffers, size,
-                                            frame.check_samples(ctx, scene.output.samples))
+        aa = aa_method(scene)
+        samples = frame.check_samples(ctx, scene.output.samples)  # a count this GL cannot do is bad input either way
+        if aa == "edge":
+            from renderer.gpu.aa_edge import edge_targets
+
+            draw, resolve = edge_targets(ctx, self._framebuffers, size)
+        else:
+            draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples if aa == "msaa" else 0)
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
         for part_scene, first, count in items:
             fragment = part_scene.style.shader
@@ -269,7 +279,7 @@ class Renderer:
         return order, [(scenes.get(group, base), first, count) for group, first, count in ranges]
 
     def _frame_passes(self, scene: Scene, mesh, setup: dict, draw, resolve):
-        """Whole-frame passes the scene asks for: hull outline (before the MSAA resolve), screen edges, paper."""
+        """Whole-frame passes the scene asks for: hull outline (before the MSAA or edge resolve), screen edges, paper."""
         feats = effects(scene)
         st = scene.style
         passes = None
@@ -282,7 +292,13 @@ class Renderer:
         if "OUTLINE_HULL" in feats:
             passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
                         height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
-        if draw is not resolve:
+        if "AA_EDGE" in feats:
+            from renderer.gpu.aa_edge import EdgeResolve
+
+            if self._edge_resolve is None:
+                self._edge_resolve = EdgeResolve(self.ctx)
+            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle)
+        elif draw is not resolve:
             self.ctx.copy_framebuffer(resolve, draw)
         if "OUTLINE_SCREEN" in feats:
             passes.screen_edges(resolve, self._vao, mesh, setup=setup, width_px=st.outline_width,
@@ -353,11 +369,12 @@ class Renderer:
         for prog in self._programs.values():
             prog.release()
         self._textures.release()
-        if self._passes is not None:
-            self._passes.release()
+        for extra in (self._passes, self._edge_resolve):
+            if extra is not None:
+                extra.release()
         frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._programs, self._meshes, self._sources, self._framebuffers = {}, {}, {}, {}
-        self._mesh_buffers, self._views, self._passes = PerObject(), PerObject(), None
+        self._mesh_buffers, self._views, self._passes, self._edge_resolve = PerObject(), PerObject(), None, None
 
 
 def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:

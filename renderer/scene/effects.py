@@ -6,7 +6,35 @@ effect, so a scene pays only for its effects) and state-only features
 """
 from __future__ import annotations
 
-__all__ = ["effects"]
+__all__ = ["effects", "aa_method"]
+
+
+def aa_method(scene) -> str:
+    """The anti-aliasing a scene is drawn with: ``"msaa"``, ``"edge"`` or ``"none"``.
+
+    ``[output].aa = "auto"`` (the default) follows ``[output].samples``: with 2 or more it is
+    ``"edge"`` for pen-and-ink and toon (the shaders whose interiors need no supersampling) and
+    ``"msaa"`` for the others; with 0 or 1 it is ``"none"``. ``"msaa"`` with fewer than 2 samples
+    is ``"none"``; ``"edge"`` and ``"none"`` ignore ``samples``.
+
+    Examples
+    --------
+    >>> from renderer.scene import parse_scene
+    >>> aa_method(parse_scene({})), aa_method(parse_scene({"style": {"shader": "basic"}}))
+    ('edge', 'msaa')
+    >>> aa_method(parse_scene({"output": {"samples": 0}})), aa_method(parse_scene({"output": {"aa": "edge", "samples": 0}}))
+    ('none', 'edge')
+    """
+    from renderer.scene.sections import AA_EDGE_SHADERS
+
+    aa = scene.output.aa
+    if aa == "auto":
+        aa = "edge" if scene.style.shader in AA_EDGE_SHADERS else "msaa"
+        if scene.output.samples < 2:
+            aa = "none"
+    if aa == "msaa" and scene.output.samples < 2:
+        aa = "none"
+    return aa
 
 
 def effects(scene) -> frozenset:
@@ -56,6 +84,9 @@ def effects(scene) -> frozenset:
         out.add("MIPMAP")
         if st.filter.startswith("aniso"):
             out.add("ANISOTROPY")
-    if scene.output.samples > 1:
+    aa = aa_method(scene)
+    if aa == "msaa":
         out.add("MSAA")
+    elif aa == "edge":
+        out.add("AA_EDGE")
     return frozenset(out)
