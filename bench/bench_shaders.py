@@ -18,28 +18,31 @@ import platform
 import sys
 from pathlib import Path
 
+from hatchgen.names import PRESET
+from renderer.scene.shaders import SHADER
+
 CONFIGS = [
     # name, shader, extra style keys
-    ("phong (fragment)", "basic", {}),
-    ("phong (vertex)", "basic", {"lighting": "vertex"}),
-    ("toon", "toon", {}),
-    ("penink array trilinear blend silhouettes", "penink", {"highlights": False}),
-    ("penink array trilinear blend silhouettes highlights", "penink", {}),
-    ("penink array trilinear no-blend", "penink", {"blend": False, "highlights": False}),
-    ("penink array aniso16 blend silhouettes", "penink", {"filter": "aniso16", "highlights": False}),
-    ("penink seed", "penink", {"mode": "seed"}),
+    ("phong (fragment)", SHADER.basic, {}),
+    ("phong (vertex)", SHADER.basic, {"lighting": "vertex"}),
+    (SHADER.toon, SHADER.toon, {}),
+    ("penink array trilinear blend silhouettes", SHADER.penink, {"highlights": False}),
+    ("penink array trilinear blend silhouettes highlights", SHADER.penink, {}),
+    ("penink array trilinear no-blend", SHADER.penink, {"blend": False, "highlights": False}),
+    ("penink array aniso16 blend silhouettes", SHADER.penink, {"filter": "aniso16", "highlights": False}),
+    ("penink seed", SHADER.penink, {"mode": "seed"}),
     # issue 9 (an optional 4th element: other scene sections)
-    ("penink threshold", "penink", {"mode": "threshold", "highlights": False}),
-    ("penink array no-silhouettes", "penink", {"highlights": False, "silhouettes": False}),
-    ("penink array outline screen", "penink", {"highlights": False, "outline": "screen"}),
-    ("penink array outline hull+creases", "penink", {"highlights": False, "outline": "hull"}),
-    ("penink array outline hull (no creases)", "penink", {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
-    ("gooch", "gooch", {}),
-    ("penink array direction surface", "penink", {"highlights": False, "direction": "surface"}),
-    ("penink array direction screen", "penink", {"highlights": False, "direction": "screen"}),
-    ("penink array paper grain", "penink", {"highlights": False, "paper_texture": "grain"}),
-    ("penink multi-atlas parts", "penink", {"highlights": False},
-     {"parts": {"lid": {"atlas": "stipple"}, "spout": {"atlas": "bricks"}, "handle": {"atlas": "bricks"}}}),
+    ("penink threshold", SHADER.penink, {"mode": "threshold", "highlights": False}),
+    ("penink array no-silhouettes", SHADER.penink, {"highlights": False, "silhouettes": False}),
+    ("penink array outline screen", SHADER.penink, {"highlights": False, "outline": "screen"}),
+    ("penink array outline hull+creases", SHADER.penink, {"highlights": False, "outline": "hull"}),
+    ("penink array outline hull (no creases)", SHADER.penink, {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
+    (SHADER.gooch, SHADER.gooch, {}),
+    ("penink array direction surface", SHADER.penink, {"highlights": False, "direction": "surface"}),
+    ("penink array direction screen", SHADER.penink, {"highlights": False, "direction": "screen"}),
+    ("penink array paper grain", SHADER.penink, {"highlights": False, "paper_texture": "grain"}),
+    ("penink multi-atlas parts", SHADER.penink, {"highlights": False},
+     {"parts": {"lid": {"atlas": PRESET.stipple}, "spout": {"atlas": PRESET.bricks}, "handle": {"atlas": PRESET.bricks}}}),
 ]
 
 

@@ -34,6 +34,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from hatchgen.names import STYLES
+from renderer.scene.shaders import SHADER
+
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
@@ -80,7 +83,7 @@ def growth(samples: list, key: str, warm_index: int) -> float:
     return (samples[-1][key] - warm) / warm if warm else 0.0
 
 
-def turntable(*, frames=1000, size=128, shader="penink", every=25, warmup=0.1, progress=None) -> dict:
+def turntable(*, frames=1000, size=128, shader=SHADER.penink, every=25, warmup=0.1, progress=None) -> dict:
     """Render ``frames`` frames of a turntable in one Renderer; return samples and growth figures."""
     import math
 
@@ -107,7 +110,7 @@ def turntable(*, frames=1000, size=128, shader="penink", every=25, warmup=0.1, p
                                                     1e3 * samples[-1]["t"] / frames})
 
 
-def atlases(*, count=200, size=128, every=10, warmup=0.1, styles=("crosshatch", "stipple", "bricks"),
+def atlases(*, count=200, size=128, every=10, warmup=0.1, styles=STYLES,
             progress=None) -> dict:
     """Generate, write, read back and delete ``count`` atlases in this process (styles in turn)."""
     from hatchgen.io.png_json import read_atlas, write_atlas
@@ -171,10 +174,10 @@ def report(turn: dict, atl: dict, *, args, command: str) -> str:
         f"| turntable {args.shader} {args.size}² | {args.frames} frames | {_mib(turn['rss_warm'])} | "
         f"{_mib(turn['rss_last'])} | {_mib(turn['rss_max'])} | {turn['rss_growth']:+.2%} | "
         f"{turn['renderer_objects']} / {turn['moderngl_objects']} / {turn['new_names']} | "
-        f"{turn['ms_per_frame']:.1f} ms/frame | {'flat' if ok_turn else 'GROWS'} |",
+        f"{turn['ms_per_frame']:.1f} ms/frame | {'flat' if ok_turn else 'GROWS'} |",  # registry-ok: flat memory
         f"| atlases {args.atlas_size}² (make + write + read) | {args.atlases} | {_mib(atl['rss_warm'])} | "
         f"{_mib(atl['rss_last'])} | {_mib(atl['rss_max'])} | {atl['rss_growth']:+.2%} | — | "
-        f"{atl['s_per_atlas'] * 1e3:.0f} ms/atlas | {'flat' if ok_atl else 'GROWS'} |",
+        f"{atl['s_per_atlas'] * 1e3:.0f} ms/atlas | {'flat' if ok_atl else 'GROWS'} |",  # registry-ok: flat memory
         "",
         "GL objects: the Renderer's cached resources and the live moderngl Python objects (sets of the values "
         "seen after warm-up; one value = constant), and the GL names (buffers, textures, framebuffers) "
@@ -195,7 +198,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--frames", type=int, default=1000)
     parser.add_argument("--size", type=int, default=128)
-    parser.add_argument("--shader", default="penink")
+    parser.add_argument("--shader", default=SHADER.penink)
     parser.add_argument("--atlases", type=int, default=200)
     parser.add_argument("--atlas-size", type=int, default=128)
     parser.add_argument("--warmup", type=float, default=0.1)

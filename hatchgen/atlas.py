@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hatchgen.names import STYLES  # declared once, in hatchgen.names
+
 __all__ = ["Atlas", "STYLES", "MIP_MODES", "level_count", "strip"]
 
-STYLES = ("crosshatch", "stipple", "bricks")
 MIP_MODES = ("strokes", "box", "none")
 
 

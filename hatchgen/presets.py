@@ -34,16 +34,14 @@ from pathlib import Path
 import numpy as np
 
 from hatchgen.errors import InputError
+from hatchgen.names import GENERATED_PRESETS, HANDDRAWN_PRESETS, PRESET_NAMES, SEED_KEYS
 
 __all__ = ["GENERATED", "GENERATOR_VERSION", "GENERATED_PRESETS", "HANDDRAWN_PRESETS", "SEED_KEYS",
            "load_atlas", "load_ramp", "load_threshold", "cache_root", "atlas_key", "ramp_key", "handdrawn_dir"]
 
 GENERATED: list = []
 GENERATOR_VERSION = "hatchgen-presets-1"
-GENERATED_PRESETS = ("crosshatch", "stipple", "bricks")
-HANDDRAWN_PRESETS = ("pencil", "comic")
-SEED_KEYS = {"p": "pencil", "o": "crosshatch", "i": "comic", "u": "bricks"}
-ALLOWED = GENERATED_PRESETS + HANDDRAWN_PRESETS + tuple(SEED_KEYS)
+ALLOWED = PRESET_NAMES  # the names are declared in hatchgen.names
 
 
 def handdrawn_dir() -> Path:

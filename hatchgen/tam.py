@@ -103,6 +103,39 @@ def _wash(canvas: np.ndarray, darkness: float, target: float) -> np.ndarray:
     return np.clip(np.rint(canvas * scale), 0, 255).astype(np.uint8)
 
 
+def _add_strokes(raster, canvas, k, d, target, *, lo, hi):
+    """Draw strokes ``k``, ``k + 1``, ... (at most up to ``hi``) until the darkness reaches ``target``.
+
+    Returns ``(canvas, k, d)`` with the stroke count nearest the target (not below ``lo``): steps
+    guessed from the darkness per stroke so far, then a bisection inside the step that crosses it.
+    """
+    while d < target and k < hi:
+        # Guess the remaining strokes from the darkness per stroke so far.
+        step = 32 if k == 0 or d <= 0 else int((target - d) * k / d) + 8
+        step = max(1, min(step, hi - k))
+        base = canvas.copy()
+        raster.draw(canvas, k, k + step)
+        d_new = _darkness(canvas)
+        if d_new < target:
+            k, d = k + step, d_new
+            continue
+        # The target lies within this step: bisect for the crossing stroke.
+        lo_k, lo_d, hi_k, hi_d, hi_c = k, d, k + step, d_new, canvas
+        while hi_k - lo_k > 1:
+            mid = (lo_k + hi_k) // 2
+            trial = base.copy()
+            raster.draw(trial, lo_k, mid)
+            dm = _darkness(trial)
+            if dm < target:
+                lo_k, lo_d, base = mid, dm, trial
+            else:
+                hi_k, hi_d, hi_c = mid, dm, trial
+        if lo_k >= lo and target - lo_d < hi_d - target:
+            return base, lo_k, lo_d
+        return hi_c, hi_k, hi_d
+    return canvas, k, d
+
+
 def tone_prefixes(raster, targets, *, cap=None):
     """Render the tones of one level: prefix lengths and canvases, nested.
 
@@ -155,32 +188,7 @@ def tone_prefixes(raster, targets, *, cap=None):
                 d_prev = d
                 continue
             canvas, k, d = trial, lo, d_one
-        while d < target and k < hi:
-            # Guess the remaining strokes from the darkness per stroke so far.
-            step = 32 if k == 0 or d <= 0 else int((target - d) * k / d) + 8
-            step = max(1, min(step, hi - k))
-            base = canvas.copy()
-            raster.draw(canvas, k, k + step)
-            d_new = _darkness(canvas)
-            if d_new < target:
-                k, d = k + step, d_new
-                continue
-            # The target lies within this step: bisect for the crossing stroke.
-            lo_k, lo_d, hi_k, hi_d, hi_c = k, d, k + step, d_new, canvas
-            while hi_k - lo_k > 1:
-                mid = (lo_k + hi_k) // 2
-                trial = base.copy()
-                raster.draw(trial, lo_k, mid)
-                dm = _darkness(trial)
-                if dm < target:
-                    lo_k, lo_d, base = mid, dm, trial
-                else:
-                    hi_k, hi_d, hi_c = mid, dm, trial
-            if lo_k >= lo and target - lo_d < hi_d - target:
-                k, d, canvas = lo_k, lo_d, base
-            else:
-                k, d, canvas = hi_k, hi_d, hi_c
-            break
+        canvas, k, d = _add_strokes(raster, canvas, k, d, target, lo=lo, hi=hi)
         if counts and d < d_prev + 0.5 * WASH_STEP:
             # no stroke left to add under the cap (a coarser level of nearly equal targets):
             # stay strictly darker than the lighter tone with a faint wash, which keeps nesting

@@ -21,6 +21,26 @@ def _isolated_cache(tmp_path_factory):
     yield
 
 
+#: small scenes the GL tests draw: base overrides on top of the default scene
+SCENE_BASES = {
+    "sphere": {"output.size": [96, 96], "output.samples": 0, "mesh.source": "sphere", "mesh.tessellation": 8,
+               "camera.r": 3.0, "camera.theta": 1.3, "style.atlas_size": 64, "light.theta": 0.9, "light.phi": 0.8},
+    "basic-sphere": {"output.size": [48, 48], "output.samples": 0, "mesh.source": "sphere", "mesh.tessellation": 8,
+                     "camera.r": 3.0, "camera.theta": 1.3, "style.atlas_size": 32, "light.theta": 0.9,
+                     "light.phi": 0.8, "style.shader": "basic"},
+    "teapot": {"output.size": [128, 128], "output.samples": 0, "mesh.source": "teapot", "mesh.tessellation": 4,
+               "camera.r": 3.2, "style.atlas_size": 64},
+}
+
+
+def make_scene(base: str = "sphere", **changes):
+    """The one scene factory of the tests: the default scene with ``SCENE_BASES[base]`` and ``changes``
+    (``"section.key": value``) applied."""
+    from renderer.scene import parse_scene
+
+    return parse_scene({}).replace(**{**SCENE_BASES[base], **changes})
+
+
 @pytest.fixture(scope="session")
 def gl_session():
     from renderer.gpu.context import create_context

@@ -14,6 +14,8 @@ reference's band margin is above ``BAND_EPS`` = 1e-5.
 """
 from __future__ import annotations
 
+from conftest import make_scene
+
 import numpy as np
 import pytest
 from scipy import ndimage
@@ -77,10 +79,7 @@ def flat_tone_atlas(values, *, size=16):
 
 
 def scene(**changes):
-    base = {"output.size": [48, 48], "output.samples": 0, "mesh.source": "sphere", "mesh.tessellation": 8,
-            "camera.r": 3.0, "camera.theta": 1.3, "style.atlas_size": 32, "light.theta": 0.9, "light.phi": 0.8,
-            "style.shader": "basic"}
-    return parse_scene({}).replace(**{**base, **changes})
+    return make_scene("basic-sphere", **changes)
 
 
 class Checked:

@@ -1,4 +1,4 @@
-"""Issue 18, models as users bring them: crease-aware normals where a file brings none, and a default view
+"""Models as users bring them: crease-aware normals where a file brings none, and a default view
 that never shows a model edge-on. Every mesh is made here (tests/models_shapes.py)."""
 from __future__ import annotations
 

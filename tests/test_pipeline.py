@@ -1,6 +1,8 @@
 """renderer.gpu.pipeline on llvmpipe: GL output against the float64 reference, tone behaviour, uploads, laziness."""
 from __future__ import annotations
 
+from conftest import make_scene
+
 import numpy as np
 import pytest
 from scipy import ndimage
@@ -25,9 +27,7 @@ def synthetic_atlas(size=64, tones=5):
 
 
 def scene(**changes):
-    base = {"output.size": [96, 96], "output.samples": 0, "mesh.source": "sphere", "mesh.tessellation": 8,
-            "camera.r": 3.0, "camera.theta": 1.3, "style.atlas_size": 64, "light.theta": 0.9, "light.phi": 0.8}
-    return parse_scene({}).replace(**{**base, **changes})
+    return make_scene("sphere", **changes)
 
 
 def interior(mask, pixels=2):

@@ -1,5 +1,7 @@
-"""Issue 9 features: parts, threshold mode, outlines (screen, hull), gooch, stroke direction, paper grain."""
+"""Scene features beyond the seed: parts, threshold mode, outlines (screen, hull), gooch, stroke direction, paper grain."""
 from __future__ import annotations
+
+from conftest import make_scene
 
 from pathlib import Path
 
@@ -14,9 +16,7 @@ SCENES = Path(__file__).resolve().parents[1] / "assets" / "scenes"
 
 
 def scene(**changes):
-    base = {"output.size": [128, 128], "output.samples": 0, "mesh.source": "teapot", "mesh.tessellation": 4,
-            "camera.r": 3.2, "style.atlas_size": 64}
-    return parse_scene({}).replace(**{**base, **changes})
+    return make_scene("teapot", **changes)
 
 
 def sphere(**changes):

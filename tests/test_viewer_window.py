@@ -321,17 +321,22 @@ def test_a_state_that_cannot_draw_goes_back_to_the_last_good_one():
         def finish(self):
             pass
 
-    viewer = Viewer.__new__(Viewer)
-    viewer.renderer, viewer.ctx, viewer.err, viewer._tty = FakeRenderer(), FakeContext(), io.StringIO(), False
-    viewer.state, viewer._good, viewer._status_text = ViewerState(parse_scene({})), None, ""
-    viewer._draw()
+    class FakeWindow:
+        def get_framebuffer_size(self):
+            return 64, 48
+
+        def push_handlers(self, handler):
+            pass
+
+    viewer = Viewer(parse_scene({}), window=FakeWindow(), ctx=FakeContext(), renderer=FakeRenderer(), err=io.StringIO())
+    viewer.draw_frame()
     good = viewer.state
     viewer.state = viewer.state.on_key("m")[0]
-    viewer._draw()
+    viewer.draw_frame()
     assert viewer.state is good and viewer.renderer.drawn == ["array", "array"]
     assert viewer.ctx.copies == [("screen", "fbo")] * 2
     assert "needs a 5-tone atlas (back to the last state that drew)" in viewer.err.getvalue()
-    viewer._good = None
+    viewer.last_good = None
     viewer.state = viewer.state.on_key("m")[0]
     with pytest.raises(InputError):                                  # nothing drew yet: the CLI reports it
-        viewer._draw()
+        viewer.draw_frame()

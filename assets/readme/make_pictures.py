@@ -9,6 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
+from hatchgen.names import PRESET
+from renderer.scene.shaders import SHADER
+
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SCENES = ROOT / "assets" / "scenes"
@@ -30,7 +33,7 @@ def main() -> int:
 
     # 1. atlases: the five presets, level 0 strips, lightest left
     rows, labels = [], []
-    for name in ("crosshatch", "stipple", "bricks", "pencil", "comic"):
+    for name in (PRESET.crosshatch, PRESET.stipple, PRESET.bricks, PRESET.pencil, PRESET.comic):
         atlas = load_atlas(name, size=256)
         strip = np.concatenate([atlas.tile(t)[:128, :128] for t in range(atlas.tones)], axis=1)
         rows.append(strip)
@@ -41,7 +44,7 @@ def main() -> int:
     # 2. strokes versus box mips: tone 2 of crosshatch at levels 1..4, each magnified to 128 px
     cells, names = [], []
     for mips in ("strokes", "box"):
-        atlas = make_atlas("crosshatch", size=256, mips=mips)
+        atlas = make_atlas(PRESET.crosshatch, size=256, mips=mips)
         for level in (1, 2, 3, 4):
             tile = atlas.tile(2, level)
             k = 128 // tile.shape[0]
@@ -52,11 +55,11 @@ def main() -> int:
     with Renderer() as renderer:
         # 3. the seed's modes on the teapot
         base = load_scene(SCENES / "teapot_penink.toml", overrides={"output.size": [320, 320], "camera.r": 2.6})
-        shots = [("basic (fragment)", {"style.shader": "basic"}), ("toon", {"style.shader": "toon"}),
+        shots = [("basic (fragment)", {"style.shader": SHADER.basic}), (SHADER.toon, {"style.shader": SHADER.toon}),
                  ("penink seed", {"style.mode": "seed"}), ("penink array: crosshatch", {}),
-                 ("stipple", {"style.atlas": "stipple"}), ("bricks", {"style.atlas": "bricks"}),
-                 ("pencil (hand-drawn)", {"style.atlas": "pencil"}), ("comic (hand-drawn)", {"style.atlas": "comic"}),
-                 ("wireframe", {"style.shader": "wireframe"}), ("textured", {"style.shader": "textured"})]
+                 (PRESET.stipple, {"style.atlas": PRESET.stipple}), (PRESET.bricks, {"style.atlas": PRESET.bricks}),
+                 ("pencil (hand-drawn)", {"style.atlas": PRESET.pencil}), ("comic (hand-drawn)", {"style.atlas": PRESET.comic}),
+                 (SHADER.wireframe, {"style.shader": SHADER.wireframe}), (SHADER.textured, {"style.shader": SHADER.textured})]
         frames = [renderer.render(base.replace(**changes)) for _, changes in shots]
         save("modes.png", contact_sheet(frames, [n for n, _ in shots], columns=5, pad=6))
 
@@ -76,7 +79,7 @@ def main() -> int:
     # 6. rendered tone curve on the lit sphere (the same as `hatchrender tone-curve --atlas comic`)
     from renderer.cli import main as hatchrender
 
-    hatchrender(["tone-curve", "--atlas", "comic", "--out", str(HERE / "tone_curve_comic.png")])
+    hatchrender(["tone-curve", "--atlas", PRESET.comic, "--out", str(HERE / "tone_curve_comic.png")])
     print("wrote assets/readme/tone_curve_comic.png")
     return 0
 

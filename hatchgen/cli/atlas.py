@@ -8,6 +8,7 @@ import click
 from hatchgen.cli import nonempty_path
 
 from hatchgen.errors import InputError
+from hatchgen.names import STYLES
 
 SIZE_RANGE = (32, 4096)
 TONES_RANGE = (2, 16)
@@ -77,7 +78,7 @@ Writes DIR/NAME.json, DIR/NAME/tone{t}_level{l}.png, DIR/NAME_strip.png and
 DIR/NAME.ktx2 (NAME defaults to the style); prints the JSON path on stdout.
 Exit codes: 0 written, 2 bad input (one line on stderr, nothing written).""",
 )
-@click.option("--style", default="crosshatch", show_default=True, help="crosshatch, stipple or bricks.")
+@click.option("--style", default=STYLES[0], show_default=True, help="crosshatch, stipple or bricks.")
 @click.option("--size", default=256, show_default=True, type=int, help="Tile side, a power of two 32..4096.")
 @click.option("--tones", default=5, show_default=True, type=int, help="Number of tones, 2..16 (tone 0 = paper).")
 @click.option("--targets", default=None, metavar="D0,D1,...",

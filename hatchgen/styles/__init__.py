@@ -14,11 +14,12 @@ import importlib
 
 import numpy as np
 
+from hatchgen.names import STYLES
 from hatchgen.strokes import LINE, Strokes
 
 __all__ = ["STYLE_NAMES", "make_strokes", "line_strokes", "lattice_rank", "schedule", "POINTS_PER_STROKE"]
 
-STYLE_NAMES = ("crosshatch", "stipple", "bricks")
+STYLE_NAMES = STYLES  # declared in hatchgen.names
 POINTS_PER_STROKE = 7
 
 

@@ -10,12 +10,14 @@ Examples
 from __future__ import annotations
 
 from renderer.bench.edges import aa_label
-from renderer.bench.sweep import base_scene, gl_frame, image_error, time_frames
+from renderer.bench.sweep import base_scene, image_error
+from renderer.bench.timing import gl_frame, time_frames
+from renderer.scene.shaders import SHADER
 
 __all__ = ["aa_scenes", "aa_comparison", "aa_flicker", "thin_cases", "thin_comparison", "aa_notes", "peer_rounds"]
 
 
-def aa_scenes(*, size, shaders=("penink", "toon", "basic")) -> list:
+def aa_scenes(*, size, shaders=(SHADER.penink, SHADER.toon, SHADER.basic)) -> list:
     """``(shader, scene)`` per shader and method: MSAA 4, edge, none (the done-when comparison)."""
     out = []
     for shader in shaders:
@@ -51,7 +53,7 @@ def aa_comparison(renderer, truths, edge_truths, *, size, frames: int, mesh=None
 
 
 def aa_flicker(renderer, truths, *, size=512, frames: int = 24, degrees_per_frame: float = 2.0,
-               shaders=("penink", "toon", "basic"), mesh=None, log=None) -> list:
+               shaders=(SHADER.penink, SHADER.toon, SHADER.basic), mesh=None, log=None) -> list:
     """Turntable flicker of MSAA 4 and edge AA per shader: ``flicker`` (raw) and ``excess_flicker`` (vs the truth)."""
     from renderer.bench.sweep import WINDOW
     from renderer.measure.turntable import excess_flicker, flicker, render_turntable
@@ -78,9 +80,9 @@ def thin_cases(*, size=512) -> list:
     ring = torus(major=1.0, minor=0.02, segments=96)
     out = []
     for aa, samples in (("msaa", 4), ("edge", 4), ("none", 0)):
-        out.append(("wireframe teapot", base_scene(size=size, samples=samples, aa=aa, **{"style.shader": "wireframe"}),
+        out.append(("wireframe teapot", base_scene(size=size, samples=samples, aa=aa, **{"style.shader": SHADER.wireframe}),
                     None))
-        for shader in ("penink", "basic"):
+        for shader in (SHADER.penink, SHADER.basic):
             out.append((f"{shader} torus minor 0.02",
                         base_scene(size=size, samples=samples, aa=aa, **{"style.shader": shader}), ring))
     return out

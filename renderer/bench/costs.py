@@ -10,6 +10,7 @@ import numpy as np
 
 from renderer.bench.sweep import base_scene, config_name, flat_draw
 from renderer.bench.timing import gl_frame, time_frames
+from renderer.scene.shaders import SHADER
 
 __all__ = ["triangle_scaling", "pixel_scaling", "normal_split_scaling", "effect_scenes", "effect_cost", "headline",
            "peer_frame", "peer_ms"]
@@ -198,7 +199,7 @@ def headline(renderer, *, size=(1024, 1024), frames=7, peer=True, log=None) -> t
     for samples in (4, 0):
         pen = base_scene(size=size, samples=samples)
         for label, s, draw in (("penink array trilinear blend silhouettes highlights", pen, None),
-                               ("phong (basic, fragment-lit)", pen.replace(**{"style.shader": "basic"}), None),
+                               ("phong (basic, fragment-lit)", pen.replace(**{"style.shader": SHADER.basic}), None),
                                ("flat colour", pen, lambda s, mesh=None: flat_draw(renderer, s, mesh=mesh))):
             rows.append({"section": "headline", "config": f"{label} msaa{samples}", "samples": samples})
             fns.append(gl_frame(renderer, s, draw=draw))

@@ -24,6 +24,8 @@ import math
 
 import numpy as np
 
+from renderer.scene.shaders import SHADER
+
 __all__ = ["EDGE_SIDE", "EDGE_RADIUS", "DEPTH_JUMP", "aa_label", "edge_factor", "edge_pixels", "geometric_edges",
            "EdgeTruths"]
 
@@ -101,7 +103,7 @@ def _group_image(renderer, scene, mesh):
         return None
     data = scene.to_dict()
     data.pop("parts", None)
-    data["style"] = {**data["style"], "shader": "flat", "paper_texture": "none"}
+    data["style"] = {**data["style"], "shader": SHADER.flat, "paper_texture": "none"}
     data["output"] = {**data["output"], "aa": "none", "background": [0.0, 0.0, 0.0]}
     data["parts"] = {name: {"ink": [(k + 1) / 255.0, 0.0, 0.0]} for k, name in enumerate(names)}
     flat = parse_scene(data, base_dir=scene.base_dir)

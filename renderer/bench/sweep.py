@@ -48,6 +48,7 @@ import functools
 import numpy as np
 
 from renderer.bench.timing import gl_frame, time_frames
+from renderer.scene.shaders import REGISTRY, SHADER
 
 __all__ = ["SUPERSAMPLE", "MAX_TRUTH_SIDE", "DEGREES_PER_FRAME", "COLUMNS", "base_scene", "config_name",
            "truth_scene", "truth_factor", "area_downsample", "coverage", "image_error", "reference_error",
@@ -94,9 +95,10 @@ def config_name(scene) -> str:
 
     st, out = scene.style, scene.output
     parts = [st.shader]
-    if st.shader == "penink":
+    shader = REGISTRY[st.shader]
+    if shader.can("ATLAS_MODES"):
         parts += [st.mode, st.filter] + (["blend" if st.blend else "no-blend"] if st.mode == "array" else [])
-    if st.shader in ("basic", "toon", "penink"):
+    if shader.lit and not shader.per_fragment:  # the lighting knob matters
         parts.append(f"{st.lighting}-lit")
     aa = aa_method(scene)
     parts += ["edge-aa" if aa == "edge" else f"msaa{out.samples if aa == 'msaa' else 0}", f"{out.size[0]}x{out.size[1]}"]
@@ -118,7 +120,7 @@ def truth_scene(scene, *, factor=None):
     w, h = scene.output.size
     changes = {"output.size": [w * factor, h * factor], "output.samples": 0, "style.lighting": "fragment",
                "style.filter": "aniso16"}
-    if scene.style.shader == "penink":
+    if REGISTRY[scene.style.shader].can("ATLAS_MODES"):
         changes.update({"style.mode": "array", "style.blend": True})
     return scene.replace(**changes)
 
@@ -205,7 +207,7 @@ class Truths:
 
 
 def flat_draw(renderer, scene, *, mesh=None):
-    """Draw ``scene`` with ``shader = "flat"`` (the ink colour per fragment): the fill-rate floor.
+    """Draw ``scene`` with ``shader = SHADER.flat`` (the ink colour per fragment): the fill-rate floor.
 
     Same vertex stage, framebuffer, depth test and MSAA as the scene itself; returns the
     resolved framebuffer.
@@ -216,7 +218,7 @@ def flat_draw(renderer, scene, *, mesh=None):
 @functools.lru_cache(maxsize=64)
 def _flat_scene(scene):
     """The flat-colour twin of ``scene`` (cached: timing loops must not pay for scene validation)."""
-    return scene.replace(**{"style.shader": "flat"})
+    return scene.replace(**{"style.shader": SHADER.flat})
 
 
 def sweep_scenes(*, quick: bool, size=None) -> list:
@@ -230,12 +232,12 @@ def sweep_scenes(*, quick: bool, size=None) -> list:
         scenes += [b.replace(**{"style.filter": f}) for f in FILTERS]
         scenes += [b.replace(**{"style.lighting": "vertex"}), b.replace(**{"style.blend": False}),
                    b.replace(**{"style.mode": "seed"}),
-                   b.replace(**{"style.shader": "basic"}),
-                   b.replace(**{"style.shader": "basic", "style.lighting": "vertex"})]
-        scenes.append(b.replace(**{"style.shader": "toon"}))
+                   b.replace(**{"style.shader": SHADER.basic}),
+                   b.replace(**{"style.shader": SHADER.basic, "style.lighting": "vertex"})]
+        scenes.append(b.replace(**{"style.shader": SHADER.toon}))
     edge = base_scene(size=size, aa="edge")        # edge anti-aliasing: shaded once, feature edges resolved
-    scenes += [edge, edge.replace(**{"style.filter": "aniso4"}), edge.replace(**{"style.shader": "basic"}),
-               edge.replace(**{"style.shader": "toon"})]
+    scenes += [edge, edge.replace(**{"style.filter": "aniso4"}), edge.replace(**{"style.shader": SHADER.basic}),
+               edge.replace(**{"style.shader": SHADER.toon})]
     sizes = (512,) if quick else (256, 1024, 2048)
     scenes += [base_scene(size=s, samples=4) for s in sizes if s != size]
     return scenes
@@ -257,7 +259,7 @@ def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_fra
         truth = truths.image(scene, mesh=mesh)
         error = image_error(image, truth, truths.mask(scene, mesh=mesh))
         edge_error = image_error(image, truth, edges.mask(scene, mesh=mesh))
-        ref = reference_error(renderer, scene, image, mesh=mesh) if scene.style.shader == "basic" else None
+        ref = reference_error(renderer, scene, image, mesh=mesh) if scene.style.shader == SHADER.basic else None
         flick = None
         if turntable_frames >= 2:
             degrees = degrees_per_frame * turntable_frames

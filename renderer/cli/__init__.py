@@ -14,6 +14,7 @@ COMMANDS = {
     "bench": ("renderer.cli.bench", "bench", "Benchmark rendering: accuracy versus time, Pareto table and plot."),
     "shader": ("renderer.cli.shader", "shader", "Print the composed GLSL (vertex or fragment) of a scene's program."),
     "view": ("renderer.cli.view", "view", "Open the interactive viewer (seed's mouse and keys)."),
+    "schema": ("renderer.cli.schema", "schema", "Print the JSON Schema of a scene file (or the table of scene keys)."),
 }
 
 

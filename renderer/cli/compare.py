@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from hatchgen.errors import InputError
+from hatchgen.names import PRESET_NAMES
 from renderer.cli.helpers import check_out, input_files, load_atlases, parse_size_range, write_png
 
 __all__ = ["compare"]
@@ -29,7 +30,7 @@ def _label(entry) -> list:
 @click.command("compare")
 @click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
 @click.option("--atlas", "atlases", multiple=True, required=True,
-              help="crosshatch | stipple | bricks | pencil | comic | p | o | i | u | an atlas .json (repeat)")
+              help=f"{' | '.join(PRESET_NAMES)} | an atlas .json (repeat)")
 @click.option("--mode", "modes", multiple=True, type=click.Choice(["seed", "array"]),
               help="pen-and-ink mode(s) to render (repeat; default: array)")
 @click.option("--size", help="WxH of each frame, 16..2048 (default: 512x512 for the default teapot, "

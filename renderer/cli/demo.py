@@ -8,23 +8,26 @@ import argparse
 import sys
 from pathlib import Path
 
+from hatchgen.names import PRESET, STYLES
+from renderer.scene.shaders import SHADER
+
 
 #: file stem -> scene overrides (on top of assets/scenes/teapot_penink.toml)
 SHOTS = {
-    "basic_fragment": {"style.shader": "basic"},
-    "basic_vertex": {"style.shader": "basic", "style.lighting": "vertex"},
-    "toon": {"style.shader": "toon"},
+    "basic_fragment": {"style.shader": SHADER.basic},
+    "basic_vertex": {"style.shader": SHADER.basic, "style.lighting": "vertex"},
+    SHADER.toon: {"style.shader": SHADER.toon},
     "penink_seed_crosshatch": {"style.mode": "seed"},
     "penink_array_crosshatch": {},
-    "penink_array_stipple": {"style.atlas": "stipple"},
-    "penink_array_bricks": {"style.atlas": "bricks"},
-    "wireframe": {"style.shader": "wireframe"},
-    "textured_atlas": {"style.shader": "textured", "style.uv_scale": 1.0},
-    "textured_checker": {"style.shader": "textured", "style.texture": "checker"},
+    "penink_array_stipple": {"style.atlas": PRESET.stipple},
+    "penink_array_bricks": {"style.atlas": PRESET.bricks},
+    SHADER.wireframe: {"style.shader": SHADER.wireframe},
+    "textured_atlas": {"style.shader": SHADER.textured, "style.uv_scale": 1.0},
+    "textured_checker": {"style.shader": SHADER.textured, "style.texture": "checker"},
     # issue 9: several atlases on one object (= assets/scenes/multi_atlas_teapot.toml)
-    "penink_multi_atlas": {"parts.lid": {"atlas": "stipple", "uv_scale": [3.0, 3.0]},
-                           "parts.spout": {"atlas": "bricks", "uv_scale": [3.0, 3.0]},
-                           "parts.handle": {"atlas": "bricks", "uv_scale": [3.0, 1.5]}},
+    "penink_multi_atlas": {"parts.lid": {"atlas": PRESET.stipple, "uv_scale": [3.0, 3.0]},
+                           "parts.spout": {"atlas": PRESET.bricks, "uv_scale": [3.0, 3.0]},
+                           "parts.handle": {"atlas": PRESET.bricks, "uv_scale": [3.0, 1.5]}},
 }
 SCENE = "teapot_penink"   # a shipped scene (renderer/resources.py)
 
@@ -58,7 +61,7 @@ def main(argv=None) -> int:
             print(f"wrote {path}")
         print("notes: " + "; ".join(renderer.notes))
         st = base.style
-        for name in ("crosshatch", "stipple", "bricks"):
+        for name in STYLES:
             atlas = load_atlas(name, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed)
             print(f"wrote {write_atlas(atlas, out / 'atlases')}")
         ramps = {"diffuse": {"bands": st.diffuse_bands}, "specular": {"threshold": st.specular_threshold},

@@ -8,22 +8,24 @@ import click
 
 from hatchgen.errors import InputError
 from renderer.cli.helpers import parse_size, scene_inputs, write_png
+from hatchgen.names import HANDDRAWN_PRESETS, STYLES
+from renderer.meshes.formats import BUILTIN_MESHES
 from renderer.scene import MODES, SHADERS
-from renderer.scene.sections import AA_METHODS
+from renderer.scene.sections import AA_METHODS, LIGHTING
 
 __all__ = ["render"]
 
 
 @click.command("render")
 @click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--mesh", help="teapot | sphere | torus | a mesh file path")
+@click.option("--mesh", help=f"{' | '.join(BUILTIN_MESHES)} | a mesh file path")
 @click.option("--shader", type=click.Choice(list(SHADERS)))
-@click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | an atlas .json")
+@click.option("--atlas", help=f"{' | '.join(STYLES + HANDDRAWN_PRESETS)} | an atlas .json")
 @click.option("--mode", type=click.Choice(list(MODES)))
 @click.option("--size", help="WxH, e.g. 1024x1024")
 @click.option("--samples", type=int, help="MSAA samples (0 = off)")
 @click.option("--aa", type=click.Choice(list(AA_METHODS)), help="anti-aliasing (auto: edge for penink and toon)")
-@click.option("--lighting", type=click.Choice(["vertex", "fragment"]))
+@click.option("--lighting", type=click.Choice(list(LIGHTING)))
 @click.option("--theta", type=float, help="camera polar angle (rad)")
 @click.option("--phi", type=float, help="camera azimuth (rad)")
 @click.option("--r", "radius", type=float, help="camera distance")

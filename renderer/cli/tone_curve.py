@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from hatchgen.errors import InputError, MeasurementError
+from hatchgen.names import PRESET_NAMES
 
 __all__ = ["tone_curve", "plot_curve", "run_tone_curve"]
 
@@ -65,8 +66,7 @@ def run_tone_curve(scene, atlas, *, window="auto", renderer=None) -> dict:
 
 @click.command("tone-curve")
 @click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | p | o | i | u | an atlas .json "
-                              "(default: the scene's)")
+@click.option("--atlas", help=f"{' | '.join(PRESET_NAMES)} | an atlas .json (default: the scene's)")
 @click.option("--mode", type=click.Choice(["seed", "array"]), help="pen-and-ink mode (default: the scene's)")
 @click.option("--size", help="WxH, each side 32..4096 (default: the scene's, 512x512 for the sphere)")
 @click.option("--window", default="auto", show_default=True,

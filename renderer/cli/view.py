@@ -6,6 +6,7 @@ from pathlib import Path
 import click
 
 from hatchgen.errors import InputError
+from renderer.meshes.formats import BUILTIN_MESHES
 
 __all__ = ["view", "window_size"]
 
@@ -34,7 +35,7 @@ def window_size(scene_size, requested=None) -> list:
 
 @click.command("view")
 @click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--mesh", help="teapot | sphere | torus | a mesh file path")
+@click.option("--mesh", help=f"{' | '.join(BUILTIN_MESHES)} | a mesh file path")
 @click.option("--size", help="window size WxH (default: the scene's [output].size, at most 768 a side)")
 @click.option("--screenshot-dir", default=".", show_default=True, type=click.Path(file_okay=False),
               help="where the s key writes hatchrender_<n>.png")

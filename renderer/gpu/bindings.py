@@ -10,6 +10,7 @@ from __future__ import annotations
 from hatchgen.errors import InputError
 from renderer.gpu import programs as gp
 from renderer.scene.effects import effects
+from renderer.scene.shaders import EDGE_RAMP, REGISTRY, SHADER
 
 __all__ = ["uniform_values", "texture_units", "bind_scene"]
 
@@ -47,23 +48,17 @@ def texture_units(scene, fragment: str, textures) -> list:
     """
     feats = effects(scene)
     units = []
-    if "MODE_ARRAY" in feats:
-        units.append(("uAtlas", textures.atlas_texture("packed")))
-    if "MODE_THRESHOLD" in feats:
-        units.append(("uThreshold", textures.atlas_texture("threshold")))
-    if "MODE_SEED" in feats:
-        if textures.atlas().tones != 5:
+    for tex in REGISTRY[fragment].textures + (EDGE_RAMP,):   # declared in renderer.scene.shaders
+        if not tex.needed(feats):
+            continue
+        source, _, which = tex.kind.partition(":")
+        if source == "ramp":
+            units.append((tex.sampler, textures.ramp_texture(which)))
+            continue
+        if "MODE_SEED" in feats and textures.atlas().tones != 5:
             raise InputError(f"[style].mode: 'seed' needs a 5-tone atlas, {scene.style.atlas!r} has "
                              f"{textures.atlas().tones} (allowed: tones = 5, or mode = 'array')")
-        units.append(("uStrip", textures.atlas_texture("strip")))
-    if fragment == "textured" and "CHECKER" not in feats:
-        units.append(("uStrip", textures.atlas_texture("strip")))
-    if fragment == "toon":
-        units.append(("uDiffuseRamp", textures.ramp_texture("diffuse")))
-        if "HIGHLIGHTS" in feats:
-            units.append(("uSpecularRamp", textures.ramp_texture("specular")))
-    if "SILHOUETTES" in feats:
-        units.append(("uEdgeRamp", textures.ramp_texture("edge")))
+        units.append((tex.sampler, textures.atlas_texture(which)))
     return units
 
 
@@ -71,7 +66,7 @@ def bind_scene(program, scene, fragment: str, setup: dict, textures) -> None:
     """Set ``scene``'s uniforms on ``program`` and bind its textures (none for the ``gbuffer`` stage)."""
     for name, value in uniform_values(scene, setup).items():
         gp.set_uniform(program, name, value)
-    if fragment == "gbuffer":
+    if fragment == SHADER.gbuffer:
         return
     for unit, (name, tex) in enumerate(texture_units(scene, fragment, textures)):
         if gp.set_uniform(program, name, unit):

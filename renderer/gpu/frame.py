@@ -2,7 +2,7 @@
 
 Targets are cached in a dict the :class:`~renderer.gpu.pipeline.Renderer` owns,
 keyed ``("color", size, samples)`` -> ``(draw, resolve)`` (the same
-framebuffer twice without MSAA) and ``("gbuffer", size)`` -> framebuffer.
+framebuffer twice without MSAA) and ``("float", size)`` -> the G-buffer's framebuffer.
 """
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ def color_targets(ctx, cache: dict, size: tuple, samples: int) -> tuple:
 
 def gbuffer_target(ctx, cache: dict, size: tuple):
     """A framebuffer of three RGBA float32 textures and a depth buffer (no MSAA)."""
-    key = ("gbuffer", size)
+    key = ("float", size)
     if key not in cache:
         cache[key] = ctx.framebuffer([ctx.texture(size, 4, dtype="f4") for _ in range(3)],
                                      ctx.depth_renderbuffer(size))

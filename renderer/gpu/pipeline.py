@@ -36,6 +36,7 @@ from renderer.gpu.context import make_current
 from renderer.gpu.scene_textures import SceneTextures, TextureCache
 from renderer.scene import Scene, effects
 from renderer.scene.effects import aa_method
+from renderer.scene.shaders import REGISTRY, SHADER
 
 __all__ = ["Renderer", "render", "camera_setup", "renderer_or_new"]
 
@@ -256,7 +257,7 @@ class Renderer:
             program = self._program(part_scene, atlas=atlas)
             bind_scene(program, part_scene, fragment, setup, self._scene_textures(part_scene, atlas))
             vao, total = self._vao(program, mesh, order)
-            ctx.wireframe = fragment == "wireframe"
+            ctx.wireframe = REGISTRY[fragment].lines
             try:
                 vao.render(moderngl.TRIANGLES, vertices=total if count is None else count, first=first)
             finally:
@@ -326,8 +327,8 @@ class Renderer:
         mesh = mesh if mesh is not None else self.mesh(scene)
         scene = self.framed(scene, mesh)[0]
         setup = camera_setup(scene)
-        program = self._program(scene, "gbuffer")
-        bind_scene(program, scene, "gbuffer", setup, self._scene_textures(scene))
+        program = self._program(scene, SHADER.gbuffer)
+        bind_scene(program, scene, SHADER.gbuffer, setup, self._scene_textures(scene))
         vao, count = self._vao(program, mesh)
         size = tuple(scene.output.size)
         fbo = frame.gbuffer_target(ctx, self._framebuffers, size)

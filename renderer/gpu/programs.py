@@ -4,14 +4,12 @@ from __future__ import annotations
 import numpy as np
 
 from renderer.gpu.shaderlib import SHADER_FEATURES, compose
+from renderer.scene.shaders import REGISTRY, SHADER
 
 __all__ = ["scene_program_features", "program_sources", "build_program", "mesh_buffers", "build_vao", "set_uniform"]
 
-STAGES = {
-    "basic": "basic.frag", "toon": "toon.frag", "penink": "penink.frag",
-    "wireframe": "ink.frag", "textured": "textured.frag", "gbuffer": "gbuffer.frag",
-    "gooch": "gooch.frag", "flat": "ink.frag",
-}
+#: shader name -> fragment stage file (from the registry, renderer.scene.shaders)
+STAGES = {name: shader.stage for name, shader in REGISTRY.items()}
 
 
 def scene_program_features(scene, fragment: str, *, tones) -> tuple:
@@ -32,7 +30,7 @@ def scene_program_features(scene, fragment: str, *, tones) -> tuple:
 
     features = set(effects(scene))
     values = {}
-    if fragment == "gbuffer":
+    if fragment == SHADER.gbuffer:
         features = {f for f in features if f.startswith("SHADER_")} | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"}
     elif "MODE_ARRAY" in features:
         count = tones()

@@ -16,6 +16,7 @@ import re
 from pathlib import Path
 
 from renderer.resources import shader_dir
+from renderer.scene.shaders import REGISTRY
 
 __all__ = ["compose", "FEATURES", "SHADER_FEATURES", "SHADER_DIR", "ShaderCompositionError", "MAX_INCLUDE_DEPTH"]
 
@@ -25,12 +26,8 @@ MAX_INCLUDE_DEPTH = 8
 #: Every feature name the renderer knows: name -> (kind, meaning). ``shader`` features
 #: become ``#define``s; ``state`` features only change GL state (no shader code).
 FEATURES = {
-    "SHADER_BASIC": ("shader", "basic Phong: emissive + ambient + diffuse + specular"),
-    "SHADER_TOON": ("shader", "toon: diffuse, specular and edge ramps"),
-    "SHADER_PENINK": ("shader", "pen-and-ink: tone atlas driven by the lighting"),
-    "SHADER_WIREFRAME": ("shader", "wireframe lines in the ink colour"),
-    "SHADER_TEXTURED": ("shader", "uv-mapped atlas strip or checker"),
-    "SHADER_GBUFFER": ("shader", "G-buffer: position, normal, uv, lighting, specular term (float targets)"),
+    # one define per shader, from the registry (renderer.scene.shaders)
+    **{f"SHADER_{name.upper()}": ("shader", shader.help) for name, shader in REGISTRY.items()},
     "MODE_SEED": ("shader", "pen-and-ink: the seed's 5-tile strip lookup"),
     "MODE_ARRAY": ("shader", "pen-and-ink: packed RGBA texture array, hatchgen's own mip levels"),
     "FRAGMENT_LIGHTING": ("shader", "lighting per fragment (else per vertex, interpolated)"),
@@ -43,9 +40,7 @@ FEATURES = {
     "MIPMAP": ("state", "trilinear (or anisotropic) minification through the atlas's mip levels"),
     "ANISOTROPY": ("state", "anisotropic filtering (aniso4 / aniso16)"),
     "MSAA": ("state", "multisampled framebuffer, resolved before readback"),
-    # issue 9 (beyond the seed)
-    "SHADER_FLAT": ("shader", "flat: the ink colour everywhere the mesh covers (the fill-rate floor)"),
-    "SHADER_GOOCH": ("shader", "Gooch cool-to-warm: mix(k_cool, k_warm, (1 + N.L) / 2), [gooch] parameters"),
+    # beyond the seed
     "MODE_THRESHOLD": ("shader", "pen-and-ink: one threshold texture (tone at which each texel inks), AA smoothstep"),
     "DIRECTION_SURFACE": ("shader", "pen-and-ink: atlas lookup rotated per fragment to follow the light's tangent direction"),
     "DIRECTION_SCREEN": ("shader", "pen-and-ink: atlas looked up in screen space (fixed stroke direction on the page)"),
@@ -119,6 +114,43 @@ def _evaluate(expr: str, defined: set, where: str) -> bool:
         raise ShaderCompositionError(f"{where}: cannot parse #if expression {expr.strip()!r}") from None
 
 
+def _branch(line: str, where: str, conds: list, active: bool, defined: set, root: Path):
+    """The new ``active`` state when ``line`` is ``#ifdef``, ``#ifndef``, ``#if``, ``#elif``, ``#else`` or
+    ``#endif`` (``conds`` updated: one ``[active, any branch taken, parent active]`` per open block), else None."""
+    m = _IFDEF.match(line)
+    if m:
+        _check_condition([m.group(2)], where, _local_names(root))
+        value = (m.group(2) in defined) == (m.group(1) == "ifdef")
+        conds.append([active and value, value, active])
+        return active and value
+    m = _IF.match(line)
+    if m:
+        expr = m.group(2).split("//")[0]
+        _check_condition(_IDENT.findall(expr), where, _local_names(root))
+        value = _evaluate(expr, defined, where)
+        if m.group(1) == "if":
+            conds.append([active and value, value, active])
+        else:
+            if not conds:
+                raise ShaderCompositionError(f"{where}: #elif without #if")
+            top = conds[-1]
+            top[0] = top[2] and value and not top[1]
+            top[1] = top[1] or value
+        return conds[-1][0]
+    if re.match(r"^\s*#\s*else\b", line):
+        if not conds:
+            raise ShaderCompositionError(f"{where}: #else without #if")
+        top = conds[-1]
+        top[0] = top[2] and not top[1]
+        top[1] = True
+        return top[0]
+    if re.match(r"^\s*#\s*endif\b", line):
+        if not conds:
+            raise ShaderCompositionError(f"{where}: #endif without #if")
+        return conds.pop()[2]
+    return None
+
+
 def _expand(path: Path, root: Path, stack: tuple, seen: set, files: list, defined: set) -> list:
     if len(stack) > MAX_INCLUDE_DEPTH:
         raise ShaderCompositionError(f"{_rel(path)}: include depth over {MAX_INCLUDE_DEPTH}: " + " -> ".join(stack))
@@ -131,43 +163,9 @@ def _expand(path: Path, root: Path, stack: tuple, seen: set, files: list, define
     lines = path.read_text().splitlines()
     for no, line in enumerate(lines, 1):
         where = f"{_rel(path)}:{no}"
-        m = _IFDEF.match(line)
-        if m:
-            _check_condition([m.group(2)], where, _local_names(root))
-            value = (m.group(2) in defined) == (m.group(1) == "ifdef")
-            conds.append([active and value, value, active])
-            active = active and value
-            out.append("")
-            continue
-        m = _IF.match(line)
-        if m:
-            expr = m.group(2).split("//")[0]
-            _check_condition(_IDENT.findall(expr), where, _local_names(root))
-            value = _evaluate(expr, defined, where)
-            if m.group(1) == "if":
-                conds.append([active and value, value, active])
-            else:
-                if not conds:
-                    raise ShaderCompositionError(f"{where}: #elif without #if")
-                top = conds[-1]
-                top[0] = top[2] and value and not top[1]
-                top[1] = top[1] or value
-            active = conds[-1][0]
-            out.append("")
-            continue
-        if re.match(r"^\s*#\s*else\b", line):
-            if not conds:
-                raise ShaderCompositionError(f"{where}: #else without #if")
-            top = conds[-1]
-            top[0] = top[2] and not top[1]
-            top[1] = True
-            active = top[0]
-            out.append("")
-            continue
-        if re.match(r"^\s*#\s*endif\b", line):
-            if not conds:
-                raise ShaderCompositionError(f"{where}: #endif without #if")
-            active = conds.pop()[2]
+        branch = _branch(line, where, conds, active, defined, root)
+        if branch is not None:  # #ifdef / #if / #elif / #else / #endif: evaluated here, a blank line kept
+            active = branch
             out.append("")
             continue
         m = _INCLUDE.match(line)

@@ -33,7 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from hatchgen.pixels import block_mean, brightness
+from hatchgen.names import PRESET
 from renderer.measure import tonecurve as tc
+from renderer.scene.shaders import SHADER
 
 __all__ = ["SPHERE_TONE", "ATLAS_METRICS", "tone_scene", "atlas_label", "downsample", "artifact",
            "measure_tone", "compare", "metrics_json", "format_table"]
@@ -46,7 +48,7 @@ SPHERE_TONE = {
     "mesh": {"source": "sphere", "tessellation": 16},
     "light": {"directional": [1.0, 0.3, 0.6]},
     "camera": {"theta": 1.5707963, "phi": 0.0, "r": 3.2},
-    "style": {"shader": "penink", "atlas": "crosshatch", "highlights": False, "silhouettes": False,
+    "style": {"shader": SHADER.penink, "atlas": PRESET.crosshatch, "highlights": False, "silhouettes": False,
               "uv_scale": 1.0},
     "output": {"size": [512, 512], "samples": 4, "background": [1.0, 1.0, 1.0]},
 }

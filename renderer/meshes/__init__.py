@@ -7,8 +7,18 @@ so the name ``renderer.meshes.teapot`` stays the module).
 """
 from __future__ import annotations
 
-from renderer.meshes.load import BUILTIN, MAX_FACES, MAX_FILE_BYTES, load_mesh
-from renderer.meshes.mesh import Mesh, build_mesh
-from renderer.meshes.primitives import quad, sphere, torus
+import importlib
+
+# imported on first use, so importing renderer.meshes.formats (the names a scene checks) needs no numpy
+_API = {"BUILTIN": "renderer.meshes.load", "MAX_FACES": "renderer.meshes.load", "MAX_FILE_BYTES": "renderer.meshes.load",
+        "load_mesh": "renderer.meshes.load", "Mesh": "renderer.meshes.mesh", "build_mesh": "renderer.meshes.mesh",
+        "quad": "renderer.meshes.primitives", "sphere": "renderer.meshes.primitives",
+        "torus": "renderer.meshes.primitives"}
 
 __all__ = ["Mesh", "build_mesh", "load_mesh", "sphere", "torus", "quad", "BUILTIN", "MAX_FILE_BYTES", "MAX_FACES"]
+
+
+def __getattr__(name):
+    if name in _API:
+        return getattr(importlib.import_module(_API[name]), name)
+    raise AttributeError(f"module 'renderer.meshes' has no attribute {name!r}")

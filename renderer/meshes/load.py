@@ -15,12 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from hatchgen.errors import InputError
+from renderer.meshes.formats import BUILTIN_MESHES, MESH, MESH_SUFFIXES, SUFFIX
 from renderer.meshes.mesh import build_mesh
 
 __all__ = ["load_mesh", "BUILTIN", "MESH_EXTENSIONS", "MAX_FILE_BYTES", "MAX_FACES"]
 
-BUILTIN = ("teapot", "sphere", "torus")
-MESH_EXTENSIONS = (".obj", ".ply", ".stl", ".glb", ".gltf", ".off")
+BUILTIN = BUILTIN_MESHES          # declared in renderer.meshes.formats
+MESH_EXTENSIONS = MESH_SUFFIXES
 MAX_FILE_BYTES = 512 * 2**20
 MAX_FACES = 20_000_000
 
@@ -54,11 +55,11 @@ def load_mesh(source, *, base_dir=None, tessellation=16, label="[mesh].source", 
     """
     allowed = f"{', '.join(BUILTIN)}, or a {', '.join(MESH_EXTENSIONS)} file"
     name = str(source)
-    if name == "teapot":
+    if name == MESH.teapot:
         from renderer.meshes.teapot import teapot
 
         return teapot(tessellation)
-    if name in ("sphere", "torus"):
+    if name in (MESH.sphere, MESH.torus):
         from renderer.meshes import primitives
 
         segments = min(max(4 * int(tessellation), 8), 4096)
@@ -106,7 +107,7 @@ def _load_file(path, label, crease_angle=None):
     import trimesh
 
     where = f"{label}: {str(path)!r}"
-    if path.suffix.lower() == ".obj":
+    if path.suffix.lower() == SUFFIX.obj:
         _check_obj_texcoords(path, where)
     try:
         loaded = trimesh.load(str(path), process=False)

@@ -250,6 +250,33 @@ def build_mesh(positions, faces, *, normals=None, uv=None, groups=None, name="me
     >>> print(m.notes[0])
     demo.obj: dropped 1 degenerate (zero-area) face of 2
     """
+    positions, faces = _checked_arrays(positions, faces, name)
+    notes = []
+    groups = {"mesh": np.arange(len(faces))} if groups is None else dict(groups)
+    faces, groups = _drop_degenerate(positions, faces, groups, name, notes)
+    positions, faces, normals, uv = _drop_unreferenced(positions, faces, normals, uv, name, notes)
+    positions, centre, scale = normalize_to_unit_sphere(positions)
+    notes.append(
+        f"{name}: centred (bounding-box centre {_fmt(centre)}) and scaled by {scale:.6g} to a unit bounding sphere"
+    )
+    normals, valid = _given_normals(normals, len(positions), name, notes)
+    if not valid.all():  # the file's normals are used as they are; the others are computed, split at creases
+        positions, normals, uv, faces, note = _crease_split(positions, normals, valid, uv, faces, crease_angle, name)
+        notes.append(note)
+    if uv is None or not np.isfinite(np.asarray(uv, dtype=np.float64)).all():
+        if uv is not None:
+            notes.append(f"{name}: uv contained NaN or inf, ignored")
+        if not uv_fallback:
+            raise InputError(f"{name}: no usable uv (allowed: finite uv per vertex)")
+        from renderer.meshes.uv import box_uv
+
+        positions, normals, uv, faces = box_uv(positions, normals, faces)
+        notes.append(f"{name}: no uv in the input, used the box projection by dominant normal axis (uv.box_uv)")
+    return Mesh(positions, normals, np.asarray(uv, dtype=np.float64), faces, groups, notes)
+
+
+def _checked_arrays(positions, faces, name):
+    """``(positions float64, faces int64)``, or InputError: shapes, integer indices in range, finite coordinates."""
     positions = np.asarray(positions, dtype=np.float64)
     faces = np.asarray(faces)
     if positions.ndim != 2 or positions.shape[1] != 3 or len(positions) == 0:
@@ -271,60 +298,47 @@ def build_mesh(positions, faces, *, normals=None, uv=None, groups=None, name="me
             f"{name}: face index {int(faces.max()) if faces.max() >= len(positions) else int(faces.min())} "
             f"outside the {len(positions)} vertices (allowed: 0..{len(positions) - 1})"
         )
-    notes = []
-    groups = {"mesh": np.arange(len(faces))} if groups is None else dict(groups)
+    return positions, faces
 
+
+def _drop_degenerate(positions, faces, groups, name, notes):
+    """Faces of zero area removed (InputError when all are), groups renumbered."""
     keep = ~_degenerate(positions, faces)
-    if not keep.all():
-        dropped = int((~keep).sum())
-        if dropped == len(faces):
-            raise InputError(f"{name}: all {len(faces)} faces are degenerate (zero area) (allowed: a mesh with area)")
-        notes.append(f"{name}: dropped {dropped} degenerate (zero-area) face{'s' if dropped > 1 else ''} of {len(faces)}")
-        new_index = np.cumsum(keep) - 1
-        faces = faces[keep]
-        groups = {k: new_index[v[keep[v]]] for k, v in groups.items()}
-        groups = {k: v for k, v in groups.items() if len(v)}
+    if keep.all():
+        return faces, groups
+    dropped = int((~keep).sum())
+    if dropped == len(faces):
+        raise InputError(f"{name}: all {len(faces)} faces are degenerate (zero area) (allowed: a mesh with area)")
+    notes.append(f"{name}: dropped {dropped} degenerate (zero-area) face{'s' if dropped > 1 else ''} of {len(faces)}")
+    new_index = np.cumsum(keep) - 1
+    groups = {k: new_index[v[keep[v]]] for k, v in groups.items()}
+    return faces[keep], {k: v for k, v in groups.items() if len(v)}
 
+
+def _drop_unreferenced(positions, faces, normals, uv, name, notes):
+    """Vertices no face uses removed, with their normals and uv."""
     used = np.zeros(len(positions), dtype=bool)
     used[faces.reshape(-1)] = True
-    if not used.all():
-        remap = np.cumsum(used) - 1
-        faces = remap[faces]
-        positions = positions[used]
-        normals = None if normals is None else np.asarray(normals)[used]
-        uv = None if uv is None else np.asarray(uv)[used]
-        notes.append(f"{name}: removed {int((~used).sum())} unreferenced vertices")
+    if used.all():
+        return positions, faces, normals, uv
+    remap = np.cumsum(used) - 1
+    notes.append(f"{name}: removed {int((~used).sum())} unreferenced vertices")
+    return (positions[used], remap[faces], None if normals is None else np.asarray(normals)[used],
+            None if uv is None else np.asarray(uv)[used])
 
-    positions, centre, scale = normalize_to_unit_sphere(positions)
-    notes.append(
-        f"{name}: centred (bounding-box centre {_fmt(centre)}) and scaled by {scale:.6g} to a unit bounding sphere"
-    )
 
+def _given_normals(normals, count, name, notes):
+    """``(unit normals, valid)``: the given normals renormalized where finite and nonzero (zero elsewhere)."""
     if normals is None:
-        normals, valid = np.zeros_like(positions), np.zeros(len(positions), dtype=bool)
-    else:
-        normals = np.asarray(normals, dtype=np.float64)
-        length2 = np.einsum("ij,ij->i", normals, normals)
-        valid = np.isfinite(length2) & (length2 > ZERO_LENGTH2)
-        if valid.any() and not valid.all():
-            notes.append(f"{name}: replaced {int((~valid).sum())} zero-length or NaN normals by computed ones")
-        if (np.abs(length2[valid] - 1.0) > 1e-6).any():
-            notes.append(f"{name}: renormalized {int((np.abs(length2[valid] - 1.0) > 1e-6).sum())} non-unit normals")
-        normals = safe_normalize(np.where(valid[:, None], normals, 0.0), np.zeros(3))
-    if not valid.all():  # the file's normals are used as they are; the others are computed, split at creases
-        positions, normals, uv, faces, note = _crease_split(positions, normals, valid, uv, faces, crease_angle, name)
-        notes.append(note)
-
-    if uv is None or not np.isfinite(np.asarray(uv, dtype=np.float64)).all():
-        if uv is not None:
-            notes.append(f"{name}: uv contained NaN or inf, ignored")
-        if not uv_fallback:
-            raise InputError(f"{name}: no usable uv (allowed: finite uv per vertex)")
-        from renderer.meshes.uv import box_uv
-
-        positions, normals, uv, faces = box_uv(positions, normals, faces)
-        notes.append(f"{name}: no uv in the input, used the box projection by dominant normal axis (uv.box_uv)")
-    return Mesh(positions, normals, np.asarray(uv, dtype=np.float64), faces, groups, notes)
+        return np.zeros((count, 3)), np.zeros(count, dtype=bool)
+    normals = np.asarray(normals, dtype=np.float64)
+    length2 = np.einsum("ij,ij->i", normals, normals)
+    valid = np.isfinite(length2) & (length2 > ZERO_LENGTH2)
+    if valid.any() and not valid.all():
+        notes.append(f"{name}: replaced {int((~valid).sum())} zero-length or NaN normals by computed ones")
+    if (np.abs(length2[valid] - 1.0) > 1e-6).any():
+        notes.append(f"{name}: renormalized {int((np.abs(length2[valid] - 1.0) > 1e-6).sum())} non-unit normals")
+    return safe_normalize(np.where(valid[:, None], normals, 0.0), np.zeros(3)), valid
 
 
 def _crease_split(positions, normals, valid, uv, faces, crease_angle, name):

@@ -6,6 +6,8 @@ effect, so a scene pays only for its effects) and state-only features
 """
 from __future__ import annotations
 
+from renderer.scene.shaders import REGISTRY
+
 __all__ = ["effects", "aa_method"]
 
 
@@ -13,9 +15,10 @@ def aa_method(scene) -> str:
     """The anti-aliasing a scene is drawn with: ``"msaa"``, ``"edge"`` or ``"none"``.
 
     ``[output].aa = "auto"`` (the default) follows ``[output].samples``: with 2 or more it is
-    ``"edge"`` for pen-and-ink and toon (the shaders whose interiors need no supersampling) and
-    ``"msaa"`` for the others; with 0 or 1 it is ``"none"``. ``"msaa"`` with fewer than 2 samples
-    is ``"none"``; ``"edge"`` and ``"none"`` ignore ``samples``.
+    ``"edge"`` for the shaders whose interiors need no supersampling (``edge_aa`` in
+    :mod:`renderer.scene.shaders`: pen-and-ink and toon) and ``"msaa"`` for the others; with 0 or 1
+    it is ``"none"``. ``"msaa"`` with fewer than 2 samples is ``"none"``; ``"edge"`` and ``"none"``
+    ignore ``samples``.
 
     Examples
     --------
@@ -25,11 +28,9 @@ def aa_method(scene) -> str:
     >>> aa_method(parse_scene({"output": {"samples": 0}})), aa_method(parse_scene({"output": {"aa": "edge", "samples": 0}}))
     ('none', 'edge')
     """
-    from renderer.scene.sections import AA_EDGE_SHADERS
-
     aa = scene.output.aa
     if aa == "auto":
-        aa = "edge" if scene.style.shader in AA_EDGE_SHADERS else "msaa"
+        aa = "edge" if REGISTRY[scene.style.shader].edge_aa else "msaa"
         if scene.output.samples < 2:
             aa = "none"
     if aa == "msaa" and scene.output.samples < 2:
@@ -55,20 +56,19 @@ def effects(scene) -> frozenset:
     ['FRAGMENT_LIGHTING', 'SHADER_TOON', 'SILHOUETTES']
     """
     st = scene.style
+    shader = REGISTRY[st.shader]     # what the shader can do: renderer.scene.shaders
     out = {f"SHADER_{st.shader.upper()}"}
-    lit = st.shader in ("basic", "toon", "penink", "gooch")
-    if lit:
-        if st.lighting == "fragment" or st.shader == "gooch":  # gooch needs the signed N.L: per fragment
+    if shader.lit:
+        if st.lighting == "fragment" or shader.per_fragment:
             out.add("FRAGMENT_LIGHTING")
         if st.highlights:
             out.add("HIGHLIGHTS")
     outline = st.outline if st.silhouettes else "none"
-    if st.shader in ("toon", "penink", "gooch") and outline == "ramp":
+    if shader.can("SILHOUETTES") and outline == "ramp":
         out.add("SILHOUETTES")
-    if outline in ("screen", "hull") and st.shader not in ("wireframe", "flat"):
+    if outline in ("screen", "hull") and shader.can("OUTLINE"):
         out.add(f"OUTLINE_{outline.upper()}")
-    samples_atlas = (st.shader == "penink") or (st.shader == "textured" and st.texture == "atlas")
-    if st.shader == "penink":
+    if shader.can("ATLAS_MODES"):
         out.add(f"MODE_{st.mode.upper()}")
         if st.mode == "array" and st.blend:
             out.add("BLEND")
@@ -78,8 +78,9 @@ def effects(scene) -> frozenset:
         out.add("PAPER_GRAIN")
     if scene.parts:
         out.add("PARTS")
-    if st.shader == "textured" and st.texture == "checker":
+    if shader.can("CHECKER") and st.texture == "checker":
         out.add("CHECKER")
+    samples_atlas = any(t.kind.startswith("atlas:") and t.needed(out) for t in shader.textures)
     if samples_atlas and st.filter in ("trilinear", "aniso4", "aniso16"):
         out.add("MIPMAP")
         if st.filter.startswith("aniso"):

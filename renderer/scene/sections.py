@@ -1,7 +1,10 @@
-"""What a scene holds: the allowed values of its choice keys and one frozen dataclass per TOML section.
+"""What a scene holds: one frozen dataclass per TOML section, each key declared with its schema.
 
-Each field's default is the value an empty scene file gets; :mod:`renderer.scene`
-validates a file's values into these dataclasses.
+Every field is a :func:`~renderer.scene.schema.key`: its type, default (the value an empty scene
+file gets), range or choices and one-line help, beside the key. :func:`renderer.scene.parse.parse_scene`
+is a loop over these declarations; ``hatchrender schema`` and the README's table of scene keys are
+made from them (:mod:`renderer.scene.schema`). Adding a scene key: one ``key(...)`` line here (and,
+when it changes what is drawn, its use in :func:`renderer.scene.effects.effects` or the GPU code).
 
 Examples
 --------
@@ -10,117 +13,147 @@ Examples
 >>> import dataclasses
 >>> MATERIAL_KEYS == tuple(f.name for f in dataclasses.fields(MaterialSection))
 True
+>>> "outline" in FRAME_STYLE_KEYS, "atlas" in FRAME_STYLE_KEYS
+(True, False)
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS", "LIGHTING", "FILTERS",
-           "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "AA_METHODS", "AA_EDGE_SHADERS", "MeshSection", "MaterialSection",
-           "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection", "OutputSection",
-           "SECTIONS", "MATERIAL_KEYS"]
+from hatchgen.names import PRESET, PRESET_NAMES
+from renderer.meshes.formats import BUILTIN_MESHES, MESH
+from renderer.scene.schema import key, keys_of
+from renderer.scene.shaders import REGISTRY, SHADER, SHADER_NAMES
 
-SHADERS = ("basic", "toon", "penink", "wireframe", "textured", "gooch", "flat")
+__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
+           "LIGHTING", "FILTERS", "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection",
+           "MaterialSection", "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection",
+           "OutputSection", "SECTIONS", "MATERIAL_KEYS", "PARSE_ORDER", "AA_METHODS", "AA_EDGE_SHADERS"]
+
+SHADERS = SHADER_NAMES                              # declared in renderer.scene.shaders
+ATLAS_PRESETS = PRESET_NAMES                        # declared in hatchgen.names
 MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
-#: [style] keys that belong to the whole frame, not to one mesh part
-FRAME_STYLE_KEYS = ("outline", "outline_width", "crease_angle", "paper_texture", "paper_strength", "paper_scale")
 LIGHTING = ("vertex", "fragment")
 FILTERS = ("nearest", "bilinear", "trilinear", "aniso4", "aniso16")
 MIPS = ("strokes", "box", "none")
 TEXTURES = ("atlas", "checker")
-BUILTIN_MESHES = ("teapot", "sphere", "torus")
-ATLAS_PRESETS = ("crosshatch", "stipple", "bricks", "pencil", "comic", "p", "o", "i", "u")
 SAMPLES = (0, 1, 2, 4, 8, 16)
-#: [output].aa: "auto" = with samples >= 2 edge for penink and toon, msaa for the others; none with 0 or 1
-#: (renderer.scene.effects.aa_method)
+#: [output].aa: "auto" = with samples >= 2 edge for the shaders that declare edge_aa, msaa for the others;
+#: none with 0 or 1 (renderer.scene.effects.aa_method)
 AA_METHODS = ("auto", "msaa", "edge", "none")
-#: the shaders "auto" anti-aliases with the edge resolve
-AA_EDGE_SHADERS = ("penink", "toon")
+#: the shaders "auto" anti-aliases with the edge resolve (from the registry)
+AA_EDGE_SHADERS = tuple(name for name, shader in REGISTRY.items() if shader.edge_aa)
+_COLOUR = {"lo": 0.0, "hi": 16.0}    # light and material colours
+_UNIT = {"lo": 0.0, "hi": 1.0}
+_ANGLE = {"lo": -1e3, "hi": 1e3}     # orbit angles, radians
+_FAR = {"lo": -1e6, "hi": 1e6}
 
 
 @dataclass(frozen=True)
 class MeshSection:
-    source: str = "teapot"          # built-in name or a mesh file path (absolute after loading)
-    tessellation: int = 12          # teapot / primitive subdivision
-    crease_angle: float = 60.0      # degrees [0, 180]: files without normals split vertex normals at sharper edges
+    """[mesh]: what is drawn."""
+
+    source: str = key("mesh", MESH.teapot, "a built-in mesh or a mesh file path, relative to the scene file")
+    tessellation: int = key("integer", 12, "teapot patch / primitive subdivision", lo=1, hi=64)
+    crease_angle: float = key("number", 60.0, "degrees: where a file brings no normals, faces meeting at more "
+                              "than this keep their own normals", lo=0.0, hi=180.0)
 
 
 @dataclass(frozen=True)
 class MaterialSection:
-    emissive: tuple = (0.0, 0.0, 0.0)
-    ambient: tuple = (0.1, 0.1, 0.1)
-    diffuse: tuple = (0.8, 0.8, 0.8)
-    specular: tuple = (1.0, 1.0, 1.0)
-    shininess: float = 32.0
+    """[material]: the Phong material."""
+
+    emissive: tuple = key("vector", (0.0, 0.0, 0.0), "emitted colour", **_COLOUR)
+    ambient: tuple = key("vector", (0.1, 0.1, 0.1), "ambient reflectance", **_COLOUR)
+    diffuse: tuple = key("vector", (0.8, 0.8, 0.8), "diffuse reflectance", **_COLOUR)
+    specular: tuple = key("vector", (1.0, 1.0, 1.0), "specular reflectance", **_COLOUR)
+    shininess: float = key("number", 32.0, "Phong exponent (0 allowed)", lo=0.0, hi=1e5)
 
 
 @dataclass(frozen=True)
 class LightSection:
-    theta: float = 0.8
-    phi: float = 0.5
-    r: float = 10.0
-    position: tuple | None = None       # point light at [x, y, z] (overrides theta/phi/r)
-    directional: tuple | None = None    # light at infinity: direction towards the light
-    color: tuple = (1.0, 1.0, 1.0)
-    ambient: tuple = (1.0, 1.0, 1.0)    # global ambient
+    """[light]: one light, on an orbit (theta, phi, r), at a position, or at infinity."""
+
+    theta: float = key("number", 0.8, "orbit polar angle (radians)", **_ANGLE)
+    phi: float = key("number", 0.5, "orbit azimuth (radians)", **_ANGLE)
+    r: float = key("number", 10.0, "orbit radius", **_FAR)
+    position: tuple | None = key("point", None, "a point light at [x, y, z], instead of theta/phi/r", **_FAR)
+    directional: tuple | None = key("direction", None, "a light at infinity: the direction towards it, instead of "
+                                    "theta/phi/r (not with position)", first=True, **_FAR)
+    color: tuple = key("vector", (1.0, 1.0, 1.0), "light colour", **_COLOUR)
+    ambient: tuple = key("vector", (1.0, 1.0, 1.0), "global ambient", **_COLOUR)
 
 
 @dataclass(frozen=True)
 class CameraSection:
-    theta: float = 1.2
-    phi: float = 0.0
-    r: float = 3.5                      # the mesh is scaled to a unit bounding sphere
-    fov: float = 40.0
-    auto: bool = True                   # turn the default view toward a model seen edge-on; false once any other
-                                        # [camera] key (or --theta/--phi/--r) is given, unless auto = true is given
+    """[camera]: an orbit around the mesh (scaled to a unit bounding sphere)."""
+
+    theta: float = key("number", 1.2, "orbit polar angle (radians)", **_ANGLE)
+    phi: float = key("number", 0.0, "orbit azimuth (radians)", **_ANGLE)
+    r: float = key("number", 3.5, "orbit radius (the mesh fits a unit sphere)", **_FAR)
+    fov: float = key("number", 40.0, "vertical field of view (degrees)", lo=1.0, hi=170.0)
+    auto: bool = key("auto", True, "turn the default view toward a model seen edge-on; default true only when no "
+                     "other [camera] key is given", unless=("theta", "phi", "r", "fov"))
 
 
 @dataclass(frozen=True)
 class StyleSection:
-    shader: str = "penink"
-    atlas: str = "crosshatch"           # preset name or an atlas .json path
-    mode: str = "array"
-    lighting: str = "fragment"
-    highlights: bool = True
-    silhouettes: bool = True
-    blend: bool = True
-    filter: str = "trilinear"
-    uv_scale: tuple = (1.0, 1.0)        # a number or [u, v] in the file
-    ink: tuple = (0.0, 0.0, 0.0)
-    paper: tuple = (1.0, 1.0, 1.0)
-    tones: int = 5                      # generated atlases
-    atlas_size: int = 512
-    atlas_seed: int = 0
-    mips: str = "strokes"
-    texture: str = "atlas"              # textured shader: atlas strip or checker
-    diffuse_bands: int = 2              # toon ramps
-    specular_threshold: float = 0.5
-    edge_threshold: float = 0.3
-    ramp_softness: float = 0.0
-    ramp_width: int = 256
-    outline: str = "ramp"               # ramp | screen | hull | none (silhouettes = false: none)
-    outline_width: float = 2.0          # pixels (screen, hull)
-    crease_angle: float = 60.0          # degrees: normal discontinuities above it are creases (screen, hull)
-    direction: str = "uv"               # uv | surface | screen (penink stroke direction)
-    threshold_softness: float = 1.0     # threshold mode: anti-aliasing width in pixels
-    threshold_calibration: str = "nearest"  # nearest: fast, fine strokes | bilinear: tone exact as drawn, slow
-    paper_texture: str = "none"         # none | grain (hatchgen.paper, seeded by atlas_seed)
-    paper_strength: float = 0.12        # grain depth: paper varies in [1 - strength, 1]
-    paper_scale: float = 1.0            # grain texels per pixel
+    """[style]: how it is drawn (any key but the whole-frame ones may be set per mesh part)."""
+
+    shader: str = key("choice", SHADER.penink, "the shader (renderer.scene.shaders)", choices=SHADER_NAMES)
+    atlas: str = key("atlas", PRESET.crosshatch, "tone atlas: a preset or an atlas .json, relative to the scene file",
+                     choices=PRESET_NAMES, first=True)
+    mode: str = key("choice", "array", "pen-and-ink: seed 5-tile strip, texture array, or threshold texture",
+                    choices=MODES)
+    lighting: str = key("choice", "fragment", "lighting per vertex or per fragment", choices=LIGHTING)
+    highlights: bool = key("boolean", True, "specular term (highlight, specular ramp, paper highlight)")
+    silhouettes: bool = key("boolean", True, "outlines at all (false: outline none)")
+    blend: bool = key("boolean", True, "array mode: blend the two tones next to the lighting")
+    filter: str = key("choice", "trilinear", "atlas minification filter", choices=FILTERS)
+    uv_scale: tuple = key("uv", (1.0, 1.0), "atlas repeats per uv unit: a number or [u, v]", lo=1e-6, hi=1e6,
+                          first=True)
+    ink: tuple = key("vector", (0.0, 0.0, 0.0), "ink colour", **_UNIT)
+    paper: tuple = key("vector", (1.0, 1.0, 1.0), "paper colour", **_UNIT)
+    tones: int = key("integer", 5, "tones of a generated atlas", lo=2, hi=16)
+    atlas_size: int = key("pow2", 512, "tile side of a generated atlas", lo=4, hi=4096, first=True)
+    atlas_seed: int = key("integer", 0, "seed of a generated atlas and of the paper grain", lo=0, hi=2**32 - 1)
+    mips: str = key("choice", "strokes", "mip levels of a generated atlas", choices=MIPS)
+    texture: str = key("choice", "atlas", "textured shader: the atlas strip or a checker", choices=TEXTURES)
+    diffuse_bands: int = key("integer", 2, "toon: diffuse ramp bands", lo=1, hi=256)
+    specular_threshold: float = key("number", 0.5, "toon: specular ramp step", **_UNIT)
+    edge_threshold: float = key("number", 0.3, "toon and silhouettes: edge ramp width", **_UNIT)
+    ramp_softness: float = key("number", 0.0, "toon ramps: 0 hard steps, up to 1 anti-aliased", **_UNIT)
+    ramp_width: int = key("integer", 256, "toon ramps: texels", lo=2, hi=4096)
+    outline: str = key("choice", "ramp", "outline: N.V edge ramp, screen-space edges, inverted hull, or none",
+                       choices=OUTLINES, frame=True)
+    outline_width: float = key("number", 2.0, "screen and hull outlines: width in pixels", lo=0.0, hi=64.0,
+                               lo_open=True, frame=True)
+    crease_angle: float = key("number", 60.0, "screen and hull outlines: normal discontinuities above this many "
+                              "degrees are creases", lo=0.0, hi=180.0, frame=True)
+    direction: str = key("choice", "uv", "pen-and-ink stroke direction: mesh uv, surface field, or fixed on screen",
+                         choices=DIRECTIONS)
+    threshold_softness: float = key("number", 1.0, "threshold mode: anti-aliasing width in pixels", lo=0.0, hi=16.0,
+                                    lo_open=True)
+    threshold_calibration: str = key("choice", "nearest", "threshold mode: nearest (fast, fine strokes) or bilinear "
+                                     "(tone exact as drawn, slow)", choices=THRESHOLD_CALIBRATIONS)
+    paper_texture: str = key("choice", "none", "paper grain (hatchgen.paper, seeded by atlas_seed)",
+                             choices=PAPER_TEXTURES, frame=True)
+    paper_strength: float = key("number", 0.12, "grain depth: paper varies in [1 - strength, 1]", frame=True, **_UNIT)
+    paper_scale: float = key("number", 1.0, "grain texels per pixel", lo=0.05, hi=64.0, frame=True)
 
 
 @dataclass(frozen=True)
 class GoochSection:
-    """Gooch et al. 1998 cool-to-warm: k_cool = cool + alpha Kd, k_warm = warm + beta Kd."""
+    """[gooch]: Gooch et al. 1998 cool-to-warm: k_cool = cool + alpha Kd, k_warm = warm + beta Kd."""
 
-    cool: tuple = (0.0, 0.0, 0.55)
-    warm: tuple = (0.3, 0.3, 0.0)
-    alpha: float = 0.25
-    beta: float = 0.5
+    cool: tuple = key("vector", (0.0, 0.0, 0.55), "cool colour", **_UNIT)
+    warm: tuple = key("vector", (0.3, 0.3, 0.0), "warm colour", **_UNIT)
+    alpha: float = key("number", 0.25, "share of the diffuse colour in the cool tone", **_UNIT)
+    beta: float = key("number", 0.5, "share of the diffuse colour in the warm tone", **_UNIT)
 
 
 @dataclass(frozen=True)
@@ -133,16 +166,24 @@ class PartSection:
 
 @dataclass(frozen=True)
 class OutputSection:
-    size: tuple = (1024, 1024)
-    samples: int = 4                    # MSAA sample count (aa = "msaa")
-    aa: str = "auto"                    # auto | msaa | edge | none (renderer.scene.effects.aa_method)
-    background: tuple = (1.0, 1.0, 1.0)
+    """[output]: the frame."""
+
+    size: tuple = key("size", (1024, 1024), "frame [width, height] in pixels", lo=1, hi=8192)
+    samples: int = key("samples", 4, "MSAA samples (0 = off; llvmpipe supports up to 4)", lo=0, hi=16,
+                       choices=SAMPLES)
+    aa: str = key("choice", "auto", "anti-aliasing: auto (with samples >= 2: edge for pen-and-ink and toon, msaa "
+                  "for the others; none with 0 or 1), msaa, edge (feature-edge resolve) or none", choices=AA_METHODS)
+    background: tuple = key("vector", (1.0, 1.0, 1.0), "background colour", **_UNIT)
 
 
 #: section name -> dataclass, in file order
 SECTIONS = {
     "mesh": MeshSection, "material": MaterialSection, "light": LightSection,
-    "camera": CameraSection, "style": StyleSection, "output": OutputSection, "gooch": GoochSection,
+    "camera": CameraSection, "style": StyleSection, "output": OutputSection, "gooch": GoochSection,  # registry-ok: the [gooch] section
 }
+#: the order parse_scene checks the sections in (so that of several bad values the same one is reported)
+PARSE_ORDER = ("mesh", "material", "light", "camera", "style", "gooch", "output")  # registry-ok: the [gooch] section
 #: [material] keys (a [parts.<group>] key among these overrides [material], any other overrides [style])
-MATERIAL_KEYS = ("emissive", "ambient", "diffuse", "specular", "shininess")
+MATERIAL_KEYS = tuple(keys_of(MaterialSection))
+#: [style] keys that belong to the whole frame, not to one mesh part
+FRAME_STYLE_KEYS = tuple(name for name, spec in keys_of(StyleSection).items() if spec.frame)

@@ -31,6 +31,8 @@ from dataclasses import dataclass
 
 from renderer.scene.camera import clamp_orbit
 from renderer.scene import Scene
+from hatchgen.names import PRESET
+from renderer.scene.shaders import REGISTRY, SHADER
 
 __all__ = ["ViewerState", "STYLE_KEYS", "TOGGLE_KEYS", "COMMAND_KEYS", "CONTROLS", "ORBIT_PER_PIXEL",
            "RADIUS_PER_PIXEL", "ZOOM_PER_CLICK", "SCENE_R_MAX", "help_text", "style_overrides"]
@@ -46,14 +48,14 @@ SCENE_R_MAX = 1e6
 
 #: style keys, as the seed: each sets these scene keys
 STYLE_KEYS = {
-    "b": {"style.shader": "basic"},
-    "t": {"style.shader": "toon"},
-    "p": {"style.shader": "penink", "style.atlas": "pencil"},
-    "o": {"style.shader": "penink", "style.atlas": "crosshatch"},
-    "i": {"style.shader": "penink", "style.atlas": "comic"},
-    "u": {"style.shader": "penink", "style.atlas": "bricks"},
-    "w": {"style.shader": "wireframe"},
-    "f": {"style.shader": "textured"},
+    "b": {"style.shader": SHADER.basic},
+    "t": {"style.shader": SHADER.toon},
+    "p": {"style.shader": SHADER.penink, "style.atlas": PRESET.pencil},
+    "o": {"style.shader": SHADER.penink, "style.atlas": PRESET.crosshatch},
+    "i": {"style.shader": SHADER.penink, "style.atlas": PRESET.comic},
+    "u": {"style.shader": SHADER.penink, "style.atlas": PRESET.bricks},
+    "w": {"style.shader": SHADER.wireframe},
+    "f": {"style.shader": SHADER.textured},
 }
 #: keys that flip a two-valued scene key
 TOGGLE_KEYS = {"m": ("style.mode", ("seed", "array")), "l": ("style.lighting", ("vertex", "fragment"))}
@@ -72,7 +74,7 @@ CONTROLS = (
     ("o", "pen-and-ink, generated cross-hatching (atlas crosshatch)"),
     ("i", "pen-and-ink, hand-drawn stippling (atlas comic)"),
     ("u", "pen-and-ink, generated bricks (atlas bricks)"),
-    ("w", "wireframe"),
+    ("w", SHADER.wireframe),
     ("f", "textured (the atlas strip, uv-mapped)"),
     ("m", "pen-and-ink mode: seed (5-tile strip) / array (texture array, blended)"),
     ("l", "lighting: per vertex / per fragment"),
@@ -169,7 +171,7 @@ class ViewerState:
         >>> s.scene.camera.theta
         0.01
         >>> round(ViewerState(parse_scene({})).on_drag("right", 0, 50).scene.camera.r, 6)
-        5.0
+        2.5
         """
         if button == "left":
             cam = self.scene.camera
@@ -188,7 +190,7 @@ class ViewerState:
         --------
         >>> from renderer.scene import parse_scene
         >>> round(ViewerState(parse_scene({})).on_scroll(2).scene.camera.r, 6)
-        4.86
+        2.835
         """
         return self._set_radius(self.scene.camera.r * ZOOM_PER_CLICK ** clicks)
 
@@ -227,13 +229,14 @@ class ViewerState:
         --------
         >>> from renderer.scene import parse_scene
         >>> ViewerState(parse_scene({"output": {"size": [64, 48]}})).describe()
-        'penink crosshatch array fragment | camera theta=1.2000 phi=0.0000 r=6.0000 | light theta=0.8000 phi=0.5000 r=10.0000 | 64x48'
+        'penink crosshatch array fragment | camera theta=1.2000 phi=0.0000 r=3.5000 | light theta=0.8000 phi=0.5000 r=10.0000 | 64x48'
         """
         st, cam, li = self.scene.style, self.scene.camera, self.scene.light
         style = [st.shader]
-        if st.shader == "penink":
+        shader = REGISTRY[st.shader]
+        if shader.can("ATLAS_MODES"):
             style += [st.atlas.rsplit("/", 1)[-1], st.mode]
-        if st.shader in ("basic", "toon", "penink"):
+        if shader.lit and not shader.per_fragment:
             style.append(st.lighting)
         if li.directional is not None:
             light = "light directional " + " ".join(f"{v:.{digits}f}" for v in li.directional)
@@ -252,7 +255,7 @@ class ViewerState:
         --------
         >>> from renderer.scene import parse_scene
         >>> ViewerState(parse_scene({})).camera_light()["camera.r"]
-        6.0
+        3.5
         """
         cam, li = self.scene.camera, self.scene.light
         out = {"camera.theta": cam.theta, "camera.phi": cam.phi, "camera.r": cam.r}

@@ -98,21 +98,30 @@ class Viewer:
         Where ``s`` writes ``hatchrender_<n>.png``.
     out, err : file
         Streams for screenshot paths (stdout) and messages / status (stderr).
+    window, ctx, renderer : optional
+        A pyglet window (``get_framebuffer_size``, ``push_handlers``), its moderngl context and a
+        :class:`~renderer.gpu.pipeline.Renderer` on it; default: a new window, its context and a Renderer
+        (tests pass stand-ins to drive :meth:`draw_frame` without a display).
     """
 
-    def __init__(self, scene: Scene, *, screenshot_dir=".", out=None, err=None):
+    def __init__(self, scene: Scene, *, screenshot_dir=".", out=None, err=None, window=None, ctx=None,
+                 renderer=None):
         self.out = out or sys.stdout
         self.err = err or sys.stderr
         self.screenshot_dir = Path(screenshot_dir)
-        self.window = open_window(scene.output.size)
-        from renderer.gpu.context import create_context
-        from renderer.gpu.pipeline import Renderer
+        self.window = window if window is not None else open_window(scene.output.size)
+        if ctx is None:
+            from renderer.gpu.context import create_context
 
-        self.ctx = create_context(window=True)
-        self.renderer = Renderer(self.ctx)
+            ctx = create_context(window=True)
+        if renderer is None:
+            from renderer.gpu.pipeline import Renderer
+
+            renderer = Renderer(ctx)
+        self.ctx, self.renderer = ctx, renderer
         fw, fh = self.window.get_framebuffer_size()
         self.state = ViewerState(scene).on_resize(fw, fh)
-        self._good = None          # the last state that drew without error
+        self.last_good = None      # the last state that drew without error
         self._dirty = True
         self._quit = False
         self._frame_ms = 0.0
@@ -175,7 +184,7 @@ class Viewer:
             self.state = new
             self._dirty = True
 
-    def _draw(self) -> bool:
+    def draw_frame(self) -> bool:
         """Draw the current state into the window's back buffer; on bad input go back to the last good state."""
         from hatchgen import presets
 
@@ -191,22 +200,22 @@ class Viewer:
             fbo = self.renderer.draw(self.state.scene)
         except InputError as exc:
             self._message(f"hatchrender view: {exc} (back to the last state that drew)")
-            if self._good is None or self._good is self.state:
+            if self.last_good is None or self.last_good is self.state:
                 raise
-            self.state = self._good
+            self.state = self.last_good
             fbo = self.renderer.draw(self.state.scene)
         self.ctx.copy_framebuffer(self.ctx.screen, fbo)
         self.ctx.finish()
         self._frame_ms = (time.perf_counter() - start) * 1e3
         for key in presets.GENERATED[generated:]:
             self._message(f"hatchrender view: generated {key} (cached on disk)")
-        self._good = self.state
+        self.last_good = self.state
         self._dirty = False
         return True
 
     def present(self):
         """Draw the current state and show it."""
-        self._draw()
+        self.draw_frame()
         self.window.flip()
         self._status()
 
@@ -216,7 +225,7 @@ class Viewer:
 
         from renderer.cli.helpers import write_png
 
-        self._draw()
+        self.draw_frame()
         w, h = self.state.scene.output.size
         # blit the back buffer into a plain framebuffer and read that: reading ctx.screen directly
         # works but leaves GL_INVALID_OPERATION (moderngl selects a colour attachment on framebuffer 0)
