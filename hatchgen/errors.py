@@ -7,7 +7,6 @@ Exit codes (documented in the README):
 from __future__ import annotations
 
 import os
-import re
 import sys
 
 __all__ = ["InputError", "MeasurementError", "run_cli", "EXIT_INPUT", "EXIT_MEASURE"]
@@ -15,49 +14,42 @@ __all__ = ["InputError", "MeasurementError", "run_cli", "EXIT_INPUT", "EXIT_MEAS
 EXIT_INPUT = 2
 EXIT_MEASURE = 3
 
+#: keyword arguments whose command-line flag is not ``--`` + the keyword with dashes
+FLAGS = {"out_dir": "--out", "nested": "--nest", "crops": "--crop"}
+
 
 class InputError(ValueError):
     """Bad input: the message names the input, the value and what is allowed.
 
-    Library functions name their keyword (``"size: 100 is not a power of two (allowed: 32..4096)"``) and
-    pass it as ``key``; another keyword the message refers to is written ``name=value`` (``"supersample: 8
-    with size=4096 ..."``). A command line turns both into its flags with :meth:`renamed` (the hatchgen and
-    hatchrender commands do it for every error, see :class:`hatchgen.cli.LazyGroup`), so its message reads
-    ``"--size: 100 ..."``.
+    Library functions name the keyword argument (``InputError("100 is not a power of two ...",
+    keyword="size")`` reads ``"size: 100 is not ..."``); the command line names its flag instead
+    (:meth:`for_flag`, applied by :func:`run_cli`), so a Python caller never reads about a flag.
 
     Parameters
     ----------
     message : str
-        One line, starting with the input it is about.
-    key : str, optional
-        The keyword argument the message is about (its first word).
+        One line, for example ``"100 is not a power of two (allowed: 32..4096)"``.
+    keyword : str, optional
+        The keyword argument the message is about; it prefixes the message.
 
     Examples
     --------
-    >>> exc = InputError("supersample: 8 with size=4096 needs a 32768 px canvas", key="supersample")
-    >>> str(exc.renamed({"supersample": "--supersample", "size": "--size"}))
-    '--supersample: 8 with --size 4096 needs a 32768 px canvas'
-    >>> str(InputError("[style].atlas: 'x' is unknown").renamed({"atlas": "--atlas"}))  # no key: as it is
-    "[style].atlas: 'x' is unknown"
+    >>> e = InputError("100 is not a power of two", keyword="size")
+    >>> str(e), str(e.for_flag("--size"))
+    ('size: 100 is not a power of two', '--size: 100 is not a power of two')
     """
 
-    def __init__(self, message: str, *, key: str | None = None):
-        super().__init__(" ".join(str(message).split()))
-        self.key = key
+    def __init__(self, message: str, *, keyword: str | None = None):
+        self.keyword = keyword
+        self.detail = " ".join(str(message).split())
+        super().__init__(f"{keyword}: {self.detail}" if keyword else self.detail)
 
-    def renamed(self, names: dict) -> "InputError":
-        """The same error with keyword names replaced by ``names`` (keyword -> CLI flag); itself if it has no key
-        or its key is not in ``names``."""
-        if self.key not in names:
+    def for_flag(self, flag: str | None = None) -> "InputError":
+        """The same error naming a command-line flag (default ``--`` + the keyword with dashes)."""
+        if not self.keyword:
             return self
-        text = str(self)
-        if text.startswith(f"{self.key}:"):
-            text = names[self.key] + text[len(self.key):]
-        for key, flag in names.items():
-            text = re.sub(rf"(?<![\w.-]){re.escape(key)}=", f"{flag} ", text)
-        out = type(self)(text)
-        out.__cause__ = self
-        return out
+        flag = flag or "--" + self.keyword.replace("_", "-")
+        return InputError(f"{flag}: {self.detail}")
 
 
 class MeasurementError(RuntimeError):
@@ -96,7 +88,7 @@ def run_cli(group, prog: str, argv=None) -> int:
     except InputError as exc:
         if debug:
             raise
-        print(f"{prog}: error: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {exc.for_flag(FLAGS.get(exc.keyword))}", file=sys.stderr)
         return EXIT_INPUT
     except MeasurementError as exc:
         if debug:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_LINES = 80
-ALLOWED = {"hatchgen/handdrawn/__init__.py:import_tones"}
+ALLOWED = {"hatchgen/handdrawn/pipeline.py:import_tones"}
 
 
 def long_functions(source: str, *, limit: int = MAX_LINES) -> list:

@@ -165,9 +165,8 @@ def test_penink_hull_and_crease_lines_match_a_model_with_split_normals(renderer,
     creased = renderer.render(scene, mesh=build_mesh(v, f)).astype(int)
     split = renderer.render(scene, mesh=build_mesh(fp, ff, normals=fn)).astype(int)
     smooth = renderer.render(scene, mesh=build_mesh(v, f, crease_angle=180.0)).astype(int)
-    assert np.abs(creased - split).max(axis=2).mean() < 0.5
-    assert (np.abs(creased - split).max(axis=2) > 64).mean() < 0.002
-    assert np.abs(smooth - split).max(axis=2).mean() > 5 * max(np.abs(creased - split).max(axis=2).mean(), 0.1)
+    np.testing.assert_array_equal(creased, split)          # the same frame, outline and crease lines included
+    assert np.abs(smooth - split).max(axis=2).mean() > 5.0  # smooth normals draw another (measured 18.9, 12.5)
 
 
 @pytest.mark.parametrize("name", FLAT_SHAPES)
@@ -193,6 +192,27 @@ def test_file_normals_are_used_as_they_are(tmp_path):
     # box uv splits the vertices by side, but every copy keeps the file's (diagonal) normal
     assert len(np.unique(np.round(mesh.normals, 9), axis=0)) == 8
     assert np.abs(np.abs(mesh.normals) - 1 / np.sqrt(3)).max() < 1e-9
+
+
+def test_normals_computed_ignores_smooth_file_normals(tmp_path, renderer, gl_ctx):
+    """[mesh].normals = "computed": a file whose normals smooth its creases away (one vn per shared vertex,
+    as fandisk.obj of trimesh's test models) is creased like a file without normals."""
+    from test_meshes import CUBE_F, CUBE_V, write_obj
+
+    corner = (np.array(CUBE_V, float) - 0.5) / np.linalg.norm(np.array(CUBE_V, float) - 0.5, axis=1, keepdims=True)
+    path = write_obj(tmp_path / "smooth_cube.obj", CUBE_V, CUBE_F, normals=corner.tolist())
+    mesh = load_mesh(path, normals="computed")
+    assert "ignored the file's normals" in mesh.notes[0]
+    assert np.abs(np.abs(mesh.normals).max(axis=1) - 1.0).max() < 1e-12       # axis-aligned face normals
+    scene = diffuse_scene(**{"mesh.source": str(path), "mesh.normals": "computed"})
+    computed = gray(renderer.render(scene))
+    kept = gray(renderer.render(scene.replace(**{"mesh.normals": "file"})))
+    v, f = shapes.cube()
+    fp, ff, fn = shapes.faceted(v, f)
+    inside = face_interiors(gray(renderer.render(scene, mesh=build_mesh(fp, ff, normals=fn))))
+    assert gradient_magnitude(computed)[inside].mean() <= 2.0 < gradient_magnitude(kept)[inside].mean()
+    with pytest.raises(InputError, match=r"^\[mesh\]\.normals: 'auto' is not a valid choice \(allowed: file, computed\)$"):
+        parse_scene({"mesh": {"normals": "auto"}})
 
 
 def test_uv_seams_and_parts_are_not_merged_and_stay_smooth():

@@ -13,7 +13,19 @@ from pathlib import Path
 
 from hatchgen.errors import InputError
 
-__all__ = ["atomic_write_bytes", "staging_dir", "check_writable_dir"]
+__all__ = ["atomic_write_bytes", "staging_dir", "check_writable_dir", "named_error"]
+
+
+def named_error(what: str, detail: str) -> InputError:
+    """An InputError about ``what``: a keyword (``out_dir``; the command line names its flag), or a label
+    already meant for the reader (``--out``, ``cache directory``), which prefixes the message as it is.
+
+    >>> str(named_error("out_dir", "x")), named_error("out_dir", "x").keyword, str(named_error("--out", "x"))
+    ('out_dir: x', 'out_dir', '--out: x')
+    """
+    if what.isidentifier():
+        return InputError(detail, keyword=what)
+    return InputError(f"{what}: {detail}")
 
 
 def check_writable_dir(path: Path, *, what: str = "path") -> Path:
@@ -22,11 +34,11 @@ def check_writable_dir(path: Path, *, what: str = "path") -> Path:
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"{what}: cannot create directory '{path}' ({exc.strerror or exc})", key=what) from None
+        raise named_error(what, f"cannot create directory '{path}' ({exc.strerror or exc})") from None
     if not path.is_dir():
-        raise InputError(f"{what}: '{path}' is not a directory", key=what)
+        raise named_error(what, f"'{path}' is not a directory")
     if not os.access(path, os.W_OK | os.X_OK):
-        raise InputError(f"{what}: directory '{path}' is not writable", key=what)
+        raise named_error(what, f"directory '{path}' is not writable")
     return path
 
 
@@ -92,18 +104,18 @@ def check_output_file(path, *, what: str = "path", suffixes=(".png",), inputs=()
     path = Path(path)
     allowed = ", ".join(f"*{s}" for s in suffixes)
     if path.suffix.lower() not in suffixes:
-        raise InputError(f"{what}: {path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})", key=what)
+        raise named_error(what, f"{path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})")
     parent = path.parent if str(path.parent) else Path(".")
     if parent.exists() and not parent.is_dir():
-        raise InputError(f"{what}: '{parent}' is not a directory (allowed: a file in an existing, writable directory)", key=what)
+        raise named_error(what, f"'{parent}' is not a directory (allowed: a file in an existing, writable directory)")
     if not parent.is_dir():
-        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: a file in an existing, writable directory)", key=what)
+        raise named_error(what, f"directory '{parent}' does not exist (allowed: a file in an existing, writable directory)")
     if path.is_dir():
-        raise InputError(f"{what}: '{path}' is a directory (allowed: a file name)", key=what)
+        raise named_error(what, f"'{path}' is a directory (allowed: a file name)")
     if not _probe_writable(parent) or (path.exists() and not os.access(path, os.W_OK)):
-        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)", key=what)
+        raise named_error(what, f"'{path}' is not writable (allowed: a file in a writable directory)")
     target = path.resolve()
     for item in inputs:
         if item is not None and Path(item).resolve() == target:
-            raise InputError(f"{what}: '{path}' is also an input (allowed: a path that is not read by this command)", key=what)
+            raise named_error(what, f"'{path}' is also an input (allowed: a path that is not read by this command)")
     return path

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from hatchgen.errors import InputError
+from hatchgen.io.atomic import named_error
 
 __all__ = [
     "FORMAT", "VERSION", "write_atlas", "read_atlas", "encode_png", "dumps_json", "precheck_out_dir",
@@ -98,9 +99,8 @@ def encode_png(array: np.ndarray) -> bytes:
 def check_name(name: str, *, what: str = "name") -> str:
     """A file stem: letters, digits, ``_ . -``, not starting with a dot, at most 100 characters."""
     if not isinstance(name, str) or not _NAME_RE.match(name) or name.endswith(".json"):
-        raise InputError(
-            f"{what}: {name!r} is not a valid file name (allowed: letters, digits, '_', '-', '.', "
-            "starting with a letter or digit, up to 100 characters)", key=what)
+        raise named_error(what, f"{name!r} is not a valid file name (allowed: letters, digits, '_', '-', '.', "
+            "starting with a letter or digit, up to 100 characters)")
     return name
 
 
@@ -113,11 +113,11 @@ def precheck_out_dir(path, *, what: str = "path") -> Path:
             break
         probe = probe.parent
     if probe == path and path.exists() and not path.is_dir():
-        raise InputError(f"{what}: '{path}' is a file, not a directory (allowed: a directory path)", key=what)
+        raise named_error(what, f"'{path}' is a file, not a directory (allowed: a directory path)")
     if not probe.is_dir():
-        raise InputError(f"{what}: '{probe}' is not a directory, cannot create '{path}' (allowed: a directory path)", key=what)
+        raise named_error(what, f"'{probe}' is not a directory, cannot create '{path}' (allowed: a directory path)")
     if not os.access(probe, os.W_OK | os.X_OK):
-        raise InputError(f"{what}: directory '{probe}' is not writable (allowed: a writable directory)", key=what)
+        raise named_error(what, f"directory '{probe}' is not writable (allowed: a writable directory)")
     return path
 
 
@@ -164,7 +164,7 @@ def _swap_dir(new: Path, target: Path, aside: Path) -> None:
             import shutil
 
             shutil.rmtree(aside, ignore_errors=True)
-    raise InputError(f"out_dir: could not replace '{target}' (another process keeps writing it)", key="out_dir")
+    raise InputError(f"could not replace '{target}' (another process keeps writing it)", keyword="out_dir")
 
 
 def write_atlas(atlas, out_dir, *, name=None) -> Path:
@@ -213,7 +213,7 @@ def write_atlas(atlas, out_dir, *, name=None) -> Path:
             for rel in (f"{name}_strip.png", f"{name}.ktx2", f"{name}.json"):
                 os.replace(stage / rel, out_dir / rel)
     except OSError as exc:
-        raise InputError(f"out_dir: cannot write atlas to '{out_dir}' ({exc.strerror or exc})", key="out_dir") from None
+        raise InputError(f"cannot write atlas to '{out_dir}' ({exc.strerror or exc})", keyword="out_dir") from None
     return out_dir / f"{name}.json"
 
 

@@ -60,5 +60,5 @@ def write_ramp(out_dir, kind, *, name=None, **options) -> Path:
             for fname, _ in files:
                 os.replace(stage / fname, out / fname)
     except OSError as exc:
-        raise InputError(f"out_dir: cannot write to '{out}' ({exc.strerror or exc})", key="out_dir") from None
+        raise InputError(f"cannot write to '{out}' ({exc.strerror or exc})", keyword="out_dir") from None
     return out / f"{name}.png"

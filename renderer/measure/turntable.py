@@ -50,7 +50,7 @@ def turntable_scenes(scene, *, frames: int, degrees: float = 360.0) -> list:
     from hatchgen.errors import InputError
 
     if not isinstance(frames, int) or frames < 1:
-        raise InputError(f"frames: {frames!r} is not a positive integer (allowed: 1, 2, ...)", key="frames")
+        raise InputError(f"{frames!r} is not a positive integer (allowed: 1, 2, ...)", keyword="frames")
     step = math.radians(float(degrees)) / frames
     phi0 = scene.camera.phi
     return [scene.replace(**{"camera.phi": phi0 + k * step}) for k in range(frames)]

@@ -28,7 +28,7 @@ from renderer.scene.shaders import REGISTRY, SHADER, SHADER_NAMES
 __all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
            "LIGHTING", "FILTERS", "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection",
            "MaterialSection", "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection",
-           "OutputSection", "SECTIONS", "MATERIAL_KEYS", "PARSE_ORDER", "AA_METHODS", "AA_EDGE_SHADERS"]
+           "OutputSection", "SECTIONS", "MATERIAL_KEYS", "PARSE_ORDER", "AA_METHODS", "AA_EDGE_SHADERS", "NORMAL_SOURCES"]
 
 SHADERS = SHADER_NAMES                              # declared in renderer.scene.shaders
 ATLAS_PRESETS = PRESET_NAMES                        # declared in hatchgen.names
@@ -37,6 +37,7 @@ OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, scre
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
+NORMAL_SOURCES = ("file", "computed")             # [mesh].normals: the file's where it has them / always computed
 LIGHTING = ("vertex", "fragment")
 FILTERS = ("nearest", "bilinear", "trilinear", "aniso4", "aniso16")
 MIPS = ("strokes", "box", "none")
@@ -61,6 +62,8 @@ class MeshSection:
     tessellation: int = key("integer", 12, "teapot patch / primitive subdivision", lo=1, hi=64)
     crease_angle: float = key("number", 60.0, "degrees: where a file brings no normals, faces meeting at more "
                               "than this keep their own normals", lo=0.0, hi=180.0)
+    normals: str = key("choice", "file", "file: a file's own normals where it has them; computed: ignore them "
+                       "(crease-aware)", choices=NORMAL_SOURCES)
 
 
 @dataclass(frozen=True)
