@@ -1,8 +1,9 @@
 """No function outside tests/ is over 80 lines (the project's style rule), checked with ast over hatchgen/,
 renderer/, bench/ and assets/readme/.
 
-Allow-listed until the ``scans`` work lands: ``hatchgen/handdrawn/__init__.py:import_tones``, which that
-work splits into its named steps (the house refactor leaves hatchgen/handdrawn/ to it).
+Allow-listed: ``hatchgen/handdrawn/pipeline.py:import_tones`` (86 lines): the ``scans`` work owns
+hatchgen/handdrawn/ and split import_tones from 193 lines into its named steps; what is left is 6 lines
+over. Remove it from ALLOWED when it is under 80.
 """
 from __future__ import annotations
 
