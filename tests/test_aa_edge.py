@@ -83,8 +83,7 @@ def test_edge_pass_composed_only_when_asked(gl_ctx, monkeypatch):
     from renderer.gpu.pipeline import Renderer
 
     seen = _record_compose(monkeypatch)
-    r = Renderer(gl_ctx)
-    try:
+    with Renderer(gl_ctx) as r:
         for aa in ("none", "msaa"):
             r.render(_scene(aa, shader="penink"))
         assert not seen
@@ -94,8 +93,6 @@ def test_edge_pass_composed_only_when_asked(gl_ctx, monkeypatch):
         # the shading program is the same: edge AA adds a pass, not code in every fragment
         assert r.sources(_scene("edge", shader="penink")) == plain
         assert "box_coverage" not in plain[1] and "lines_adjacency" not in plain[0]
-    finally:
-        r.release()
 
 
 def _bound_framebuffers(monkeypatch):

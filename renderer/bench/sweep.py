@@ -44,14 +44,15 @@ Examples
 from __future__ import annotations
 
 import functools
-import statistics
-import time
 
 import numpy as np
 
+from renderer.bench.timing import gl_frame, time_frames
+from renderer.scene.shaders import REGISTRY, SHADER
+
 __all__ = ["SUPERSAMPLE", "MAX_TRUTH_SIDE", "DEGREES_PER_FRAME", "COLUMNS", "base_scene", "config_name",
            "truth_scene", "truth_factor", "area_downsample", "coverage", "image_error", "reference_error",
-           "Truths", "gl_frame", "flat_draw", "time_frames", "sweep_scenes", "run_sweep"]
+           "Truths", "flat_draw", "sweep_scenes", "run_sweep"]
 
 SUPERSAMPLE = 4
 MAX_TRUTH_SIDE = 8192
@@ -94,9 +95,10 @@ def config_name(scene) -> str:
 
     st, out = scene.style, scene.output
     parts = [st.shader]
-    if st.shader == "penink":
+    shader = REGISTRY[st.shader]
+    if shader.can("ATLAS_MODES"):
         parts += [st.mode, st.filter] + (["blend" if st.blend else "no-blend"] if st.mode == "array" else [])
-    if st.shader in ("basic", "toon", "penink"):
+    if shader.lit and not shader.per_fragment:  # the lighting knob matters
         parts.append(f"{st.lighting}-lit")
     aa = aa_method(scene)
     parts += ["edge-aa" if aa == "edge" else f"msaa{out.samples if aa == 'msaa' else 0}", f"{out.size[0]}x{out.size[1]}"]
@@ -118,17 +120,17 @@ def truth_scene(scene, *, factor=None):
     w, h = scene.output.size
     changes = {"output.size": [w * factor, h * factor], "output.samples": 0, "style.lighting": "fragment",
                "style.filter": "aniso16"}
-    if scene.style.shader == "penink":
+    if REGISTRY[scene.style.shader].can("ATLAS_MODES"):
         changes.update({"style.mode": "array", "style.blend": True})
     return scene.replace(**changes)
 
 
 def area_downsample(image, factor: int) -> np.ndarray:
     """Box mean over ``factor`` x ``factor`` blocks of an (H, W, C) uint8 image: float32 in [0, 1]."""
-    a = np.asarray(image)
-    h, w = a.shape[0] // factor, a.shape[1] // factor
-    blocks = a[:h * factor, :w * factor].reshape(h, factor, w, factor, -1)
-    return (blocks.sum(axis=(1, 3), dtype=np.uint32) / np.float32(255 * factor * factor)).astype(np.float32)
+    from hatchgen.pixels import block_sum
+
+    sums = block_sum(image, factor, dtype=np.uint32)
+    return (sums / np.float32(255 * factor * factor)).astype(np.float32)
 
 
 def coverage(mask, *, dilate: int = 1) -> np.ndarray:
@@ -205,7 +207,7 @@ class Truths:
 
 
 def flat_draw(renderer, scene, *, mesh=None):
-    """Draw ``scene`` with ``shader = "flat"`` (the ink colour per fragment): the fill-rate floor.
+    """Draw ``scene`` with ``shader = SHADER.flat`` (the ink colour per fragment): the fill-rate floor.
 
     Same vertex stage, framebuffer, depth test and MSAA as the scene itself; returns the
     resolved framebuffer.
@@ -216,60 +218,7 @@ def flat_draw(renderer, scene, *, mesh=None):
 @functools.lru_cache(maxsize=64)
 def _flat_scene(scene):
     """The flat-colour twin of ``scene`` (cached: timing loops must not pay for scene validation)."""
-    return scene.replace(**{"style.shader": "flat"})
-
-
-def gl_frame(renderer, scene, *, mesh=None, draw=None):
-    """A callable timing one frame: ``() -> (draw ms, readback ms, gpu ms or None)``.
-
-    ``draw`` defaults to ``renderer.draw``; pass :func:`flat_draw` for the floor.
-    """
-    from renderer.gpu.pipeline import _make_current
-
-    draw = draw or (lambda s, mesh=None: renderer.draw(s, mesh=mesh))
-    ctx, state = renderer.ctx, {}
-    if any(cpu in ctx.info["GL_RENDERER"].lower() for cpu in ("llvmpipe", "softpipe", "swrast")):
-        state["query"] = None  # a CPU rasterizer's timer query does not time the deferred rasterization
-
-    def frame():
-        _make_current(ctx)
-        if "query" not in state:
-            try:
-                state["query"] = ctx.query(time=True)
-            except Exception:  # noqa: BLE001 - a driver without timer queries
-                state["query"] = None
-        q = state["query"]
-        t0 = time.perf_counter()
-        if q is not None:
-            with q:
-                fbo = draw(scene, mesh=mesh)
-        else:
-            fbo = draw(scene, mesh=mesh)
-        ctx.finish()
-        t1 = time.perf_counter()
-        fbo.read(viewport=(0, 0) + tuple(scene.output.size), components=3, alignment=1)
-        t2 = time.perf_counter()
-        gpu = q.elapsed / 1e6 if q is not None else None
-        return (t1 - t0) * 1e3, (t2 - t1) * 1e3, gpu
-
-    return frame
-
-
-def time_frames(frame_fns, *, frames: int, warmup: int = 2) -> list:
-    """Medians ``{"ms", "readback_ms", "gpu_ms"}`` per callable; each round times every callable once in turn."""
-    for fn in frame_fns:
-        for _ in range(warmup):
-            fn()
-    samples = [[] for _ in frame_fns]
-    for _ in range(frames):
-        for i, fn in enumerate(frame_fns):
-            samples[i].append(fn())
-    out = []
-    for s in samples:
-        cols = list(zip(*s))
-        out.append({k: None if any(x is None for x in v) else statistics.median(v)
-                    for k, v in zip(("ms", "readback_ms", "gpu_ms"), cols)})
-    return out
+    return scene.replace(**{"style.shader": SHADER.flat})
 
 
 def sweep_scenes(*, quick: bool, size=None) -> list:
@@ -283,12 +232,12 @@ def sweep_scenes(*, quick: bool, size=None) -> list:
         scenes += [b.replace(**{"style.filter": f}) for f in FILTERS]
         scenes += [b.replace(**{"style.lighting": "vertex"}), b.replace(**{"style.blend": False}),
                    b.replace(**{"style.mode": "seed"}),
-                   b.replace(**{"style.shader": "basic"}),
-                   b.replace(**{"style.shader": "basic", "style.lighting": "vertex"})]
-        scenes.append(b.replace(**{"style.shader": "toon"}))
+                   b.replace(**{"style.shader": SHADER.basic}),
+                   b.replace(**{"style.shader": SHADER.basic, "style.lighting": "vertex"})]
+        scenes.append(b.replace(**{"style.shader": SHADER.toon}))
     edge = base_scene(size=size, aa="edge")        # edge anti-aliasing: shaded once, feature edges resolved
-    scenes += [edge, edge.replace(**{"style.filter": "aniso4"}), edge.replace(**{"style.shader": "basic"}),
-               edge.replace(**{"style.shader": "toon"})]
+    scenes += [edge, edge.replace(**{"style.filter": "aniso4"}), edge.replace(**{"style.shader": SHADER.basic}),
+               edge.replace(**{"style.shader": SHADER.toon})]
     sizes = (512,) if quick else (256, 1024, 2048)
     scenes += [base_scene(size=s, samples=4) for s in sizes if s != size]
     return scenes
@@ -310,7 +259,7 @@ def run_sweep(renderer, scenes, *, frames=5, turntable_frames=4, degrees_per_fra
         truth = truths.image(scene, mesh=mesh)
         error = image_error(image, truth, truths.mask(scene, mesh=mesh))
         edge_error = image_error(image, truth, edges.mask(scene, mesh=mesh))
-        ref = reference_error(renderer, scene, image, mesh=mesh) if scene.style.shader == "basic" else None
+        ref = reference_error(renderer, scene, image, mesh=mesh) if scene.style.shader == SHADER.basic else None
         flick = None
         if turntable_frames >= 2:
             degrees = degrees_per_frame * turntable_frames

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from renderer.gpu.cache import PerObject
 from renderer.gpu.shaderlib import compose
 
 __all__ = ["box_coverage", "feature_edges", "edge_targets", "EdgeResolve"]
@@ -129,19 +130,22 @@ class EdgeResolve:
 
     def __init__(self, ctx):
         self.ctx = ctx
-        self._objects: dict = {}
+        self._program_object = None
+        self._edges_of = PerObject()   # mesh -> {crease angle: (vbo, ibo, vao, index count)}
 
     def _program(self):
-        if "program" not in self._objects:
-            self._objects["program"] = self.ctx.program(
-                vertex_shader=compose("aa_edge.vert"), geometry_shader=compose("aa_edge.geom"),
-                fragment_shader=compose("aa_edge.frag"))
-        return self._objects["program"]
+        if self._program_object is None:
+            from renderer.gpu.programs import build_program
+
+            vertex, geometry, fragment = compose("aa_edge.vert"), compose("aa_edge.geom"), compose("aa_edge.frag")
+            self._program_object = build_program(self.ctx, vertex, fragment, geometry)
+        return self._program_object
 
     def _edges(self, mesh, crease_angle: float):
         """VAO and index count of the mesh's edges (built once per mesh and crease angle)."""
-        key = ("edges", id(mesh), float(crease_angle))
-        if key not in self._objects:
+        per_angle = self._edges_of.get(mesh, dict)
+        key = float(crease_angle)
+        if key not in per_angle:
             group = np.zeros(mesh.n_faces, np.int64)
             for k, members in enumerate(mesh.groups.values()):
                 group[np.asarray(members, np.int64)] = k
@@ -151,8 +155,8 @@ class EdgeResolve:
             ibo = self.ctx.buffer(index.tobytes())
             vao = self.ctx.vertex_array(self._program(), [(vbo, "3f", "in_position")], index_buffer=ibo,
                                         index_element_size=4)
-            self._objects[key] = (mesh, vbo, ibo, vao, int(index.size))   # mesh kept: its id stays unique
-        return self._objects[key][3], self._objects[key][4]
+            per_angle[key] = (vbo, ibo, vao, int(index.size))
+        return per_angle[key][2], per_angle[key][3]
 
     def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, depth_tolerance: float = 0.02) -> None:
         """Copy ``draw``'s colour to ``target``, then redraw the pixels crossed by visible feature edges."""
@@ -180,8 +184,23 @@ class EdgeResolve:
         finally:
             ctx.enable(moderngl.DEPTH_TEST)
 
-    def release(self):
-        for key, obj in self._objects.items():
-            for part in (obj[1:4] if key[0] == "edges" else (obj,)):
+    def forget(self, mesh) -> None:
+        """Release the edge buffers made for ``mesh``."""
+        for vbo, ibo, vao, _ in (self._edges_of.pop(mesh) or {}).values():
+            for part in (vao, vbo, ibo):
                 part.release()
-        self._objects = {}
+
+    def stats(self) -> dict:
+        """GL objects held, by kind."""
+        edges = [e for per_angle in self._edges_of.values() for e in per_angle.values()]
+        return {"programs": int(self._program_object is not None), "buffers": 2 * len(edges),
+                "vertex_arrays": len(edges), "textures": 0, "framebuffers": 0}
+
+    def release(self):
+        for per_angle in self._edges_of.values():
+            for vbo, ibo, vao, _ in per_angle.values():
+                for part in (vao, vbo, ibo):
+                    part.release()
+        if self._program_object is not None:
+            self._program_object.release()
+        self.__init__(self.ctx)
