@@ -34,6 +34,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))   # the engine harness of the tests: server, Chromium capture
 
 from hatchgen.benchkit import machine_header, machine_info, markdown_table, write_csv, write_text  # noqa: E402
+from hatchgen.names import PRESET  # noqa: E402
 
 COLUMNS = ["section", "config", "ms", "runs", "note"]
 
@@ -46,7 +47,7 @@ def export_times(repeats: int, work: Path) -> list:
         times = []
         for i in range(repeats + 1):
             start = time.perf_counter()
-            subprocess.run([hatchgen, "export", "crosshatch", "--engine", engine, "--size", "512",
+            subprocess.run([hatchgen, "export", PRESET.crosshatch, "--engine", engine, "--size", "512",
                             "--out", str(work / f"{engine}_{i}")], check=True, capture_output=True, env=env)
             times.append((time.perf_counter() - start) * 1e3)
         rows.append({"section": "export", "config": f"{engine}, empty cache (generates the 512² atlas)",
@@ -65,7 +66,8 @@ def three_export(work: Path) -> Path:
     from hatchgen.presets import load_atlas
 
     out = work / "three"
-    write_export(out, export_files(load_atlas("crosshatch", size=512), engine="three"), last="crosshatch.hatching.json")
+    write_export(out, export_files(load_atlas(PRESET.crosshatch, size=512), engine="three"),
+                 last=f"{PRESET.crosshatch}.hatching.json")
     eh.link_node_modules(out)
     return out
 
@@ -91,20 +93,15 @@ def tone_pages(out: Path) -> tuple:
 
 
 def hatchrender_times(renderer, frames: int) -> dict:
+    """Median ms of Renderer.draw + ctx.finish per config, like the page's frame (renderer.bench.timing,
+    the benchmarks' one timing helper; its readback is timed apart and not counted)."""
+    from renderer.bench.timing import gl_frame, time_frames
     from renderer.scene import load_scene
 
     out = {}
     for samples, name in ((4, "aa"), (0, "noaa")):
         scene = load_scene(None, overrides={"output.size": [1024, 1024], "output.samples": samples})
-        for _ in range(2):
-            renderer.draw(scene)
-        times = []
-        for _ in range(frames):   # like the page: the frame, then wait for it (no full readback)
-            start = time.perf_counter()
-            renderer.draw(scene)
-            renderer.ctx.finish()
-            times.append((time.perf_counter() - start) * 1e3)
-        out[name] = statistics.median(times)
+        out[name] = time_frames([gl_frame(renderer, scene)], frames=frames)[0]["ms"]
     return out
 
 
@@ -112,33 +109,28 @@ def frame_rounds(out: Path, rounds: int, frames: int) -> tuple:
     """``rounds`` alternations of the three.js pages and hatchrender: per round, per config, a median."""
     from renderer.gpu.pipeline import Renderer
 
-    renderer = Renderer()
     per_round = []
-    try:
+    with Renderer() as renderer:
         for _ in range(rounds):
             pages = three_capture(out, FRAME_PAGES, frames)
             three = {name: statistics.median(r["frame_ms"]) for name, r in pages.items()}
             per_round.append({"three": three, "ours": hatchrender_times(renderer, frames)})
         gl = renderer.ctx.info["GL_RENDERER"]
-    finally:
-        renderer.release()
     return per_round, gl, pages["aa"]
 
 
 def tone_figures(results: dict, scene) -> dict:
+    from hatchgen.pixels import brightness
     from hatchgen.presets import load_atlas
     from renderer.gpu.pipeline import Renderer
     from renderer.measure import tonecurve as tc
     from renderer.measure.compare import measure_tone
 
-    renderer = Renderer()
-    try:
-        ours = measure_tone(renderer, scene, load_atlas("crosshatch", size=512), window="auto")
-    finally:
-        renderer.release()
+    with Renderer() as renderer:
+        ours = measure_tone(renderer, scene, load_atlas(PRESET.crosshatch, size=512), window="auto")
     hatching, lighting = results["hatching"]["image"], results["lighting"]["image"]
     mask = ~np.all(lighting == (255, 0, 0), axis=-1)
-    three = tc.tone_curve(lighting[..., 0] / 255.0, tc.brightness(hatching), mask, window=ours["window"])
+    three = tc.tone_curve(lighting[..., 0] / 255.0, brightness(hatching), mask, window=ours["window"])
     diffs = [abs(a - b) for a, b in zip(three["curve"], ours["curve"]) if np.isfinite(a) and np.isfinite(b)]
     return {"three": three, "ours": ours, "worst_bin": max(diffs), "mean_bin": float(np.mean(diffs)), "bins": len(diffs)}
 

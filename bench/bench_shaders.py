@@ -1,7 +1,8 @@
 """Frame time of per-fragment Phong, toon and pen-and-ink (array mode) on the teapot at 1024² (llvmpipe).
 
 Each frame is bounded by ``ctx.finish()``; medians of ``--frames`` frames after
-warm-up; readback (glReadPixels of the resolved frame) timed separately.
+warm-up; readback (glReadPixels of the resolved frame) timed separately; both by
+:mod:`renderer.bench.timing`, the timing helper ``hatchrender bench`` uses.
 Writes ``bench/results/shaders_<date>.md`` and ``.csv`` with the date, the
 GL_RENDERER string and the CPU name, and prints the pen-and-ink / Phong ratio.
 
@@ -14,38 +15,39 @@ import csv
 import datetime as dt
 import io
 import platform
-import statistics
 import sys
-import time
 from pathlib import Path
+
+from hatchgen.names import PRESET
+from renderer.scene.shaders import SHADER
 
 CONFIGS = [
     # name, shader, extra style keys
-    ("phong (fragment)", "basic", {}),
-    ("phong (vertex)", "basic", {"lighting": "vertex"}),
-    ("toon", "toon", {}),
-    ("penink array trilinear blend silhouettes", "penink", {"highlights": False}),
-    ("penink array trilinear blend silhouettes highlights", "penink", {}),
-    ("penink array trilinear no-blend", "penink", {"blend": False, "highlights": False}),
-    ("penink array aniso16 blend silhouettes", "penink", {"filter": "aniso16", "highlights": False}),
-    ("penink seed", "penink", {"mode": "seed"}),
+    ("phong (fragment)", SHADER.basic, {}),
+    ("phong (vertex)", SHADER.basic, {"lighting": "vertex"}),
+    (SHADER.toon, SHADER.toon, {}),
+    ("penink array trilinear blend silhouettes", SHADER.penink, {"highlights": False}),
+    ("penink array trilinear blend silhouettes highlights", SHADER.penink, {}),
+    ("penink array trilinear no-blend", SHADER.penink, {"blend": False, "highlights": False}),
+    ("penink array aniso16 blend silhouettes", SHADER.penink, {"filter": "aniso16", "highlights": False}),
+    ("penink seed", SHADER.penink, {"mode": "seed"}),
     # issue 9 (an optional 4th element: other scene sections)
-    ("penink threshold", "penink", {"mode": "threshold", "highlights": False}),
-    ("penink array no-silhouettes", "penink", {"highlights": False, "silhouettes": False}),
-    ("penink array outline screen", "penink", {"highlights": False, "outline": "screen"}),
-    ("penink array outline hull+creases", "penink", {"highlights": False, "outline": "hull"}),
-    ("penink array outline hull (no creases)", "penink", {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
-    ("gooch", "gooch", {}),
-    ("penink array direction surface", "penink", {"highlights": False, "direction": "surface"}),
+    ("penink threshold", SHADER.penink, {"mode": "threshold", "highlights": False}),
+    ("penink array no-silhouettes", SHADER.penink, {"highlights": False, "silhouettes": False}),
+    ("penink array outline screen", SHADER.penink, {"highlights": False, "outline": "screen"}),
+    ("penink array outline hull+creases", SHADER.penink, {"highlights": False, "outline": "hull"}),
+    ("penink array outline hull (no creases)", SHADER.penink, {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
+    (SHADER.gooch, SHADER.gooch, {}),
+    ("penink array direction surface", SHADER.penink, {"highlights": False, "direction": "surface"}),
     # issue 16: the atlas mapping (default: object space, one fetch) and the surface field
-    ("penink mapping uv (the old default; the box projection is uv too) highlights", "penink", {"mapping": "uv"}),
-    ("penink mapping uv", "penink", {"mapping": "uv", "highlights": False}),
-    ("penink mapping object + direction surface highlights", "penink", {"direction": "surface"}),
-    ("penink mapping uv + direction surface", "penink", {"mapping": "uv", "direction": "surface", "highlights": False}),
-    ("penink array direction screen", "penink", {"highlights": False, "direction": "screen"}),
-    ("penink array paper grain", "penink", {"highlights": False, "paper_texture": "grain"}),
-    ("penink multi-atlas parts", "penink", {"highlights": False},
-     {"parts": {"lid": {"atlas": "stipple"}, "spout": {"atlas": "bricks"}, "handle": {"atlas": "bricks"}}}),
+    ("penink mapping uv (the old default; the box projection is uv too) highlights", SHADER.penink, {"mapping": "uv"}),
+    ("penink mapping uv", SHADER.penink, {"mapping": "uv", "highlights": False}),
+    ("penink mapping object + direction surface highlights", SHADER.penink, {"direction": "surface"}),
+    ("penink mapping uv + direction surface", SHADER.penink, {"mapping": "uv", "direction": "surface", "highlights": False}),
+    ("penink array direction screen", SHADER.penink, {"highlights": False, "direction": "screen"}),
+    ("penink array paper grain", SHADER.penink, {"highlights": False, "paper_texture": "grain"}),
+    ("penink multi-atlas parts", SHADER.penink, {"highlights": False},
+     {"parts": {"lid": {"atlas": PRESET.stipple}, "spout": {"atlas": PRESET.bricks}, "handle": {"atlas": PRESET.bricks}}}),
 ]
 
 
@@ -59,37 +61,6 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def time_frames(renderer, scenes: list, frames: int, warmup: int = 2, cpu: list | None = None) -> list:
-    """Median (draw ms, readback ms) per scene; rounds interleave the scenes so load drift hits all alike.
-
-    ``cpu``, when given, receives the median CPU time per draw (``time.process_time``: all of this
-    process's threads, llvmpipe's included), which other processes on a busy machine disturb less.
-    """
-    ctx = renderer.ctx
-    for scene in scenes:
-        for _ in range(warmup):
-            renderer.draw(scene)
-            ctx.finish()
-    draw_ms = [[] for _ in scenes]
-    read_ms = [[] for _ in scenes]
-    cpu_ms = [[] for _ in scenes]
-    for _ in range(frames):
-        for i, scene in enumerate(scenes):
-            c0 = time.process_time()
-            t0 = time.perf_counter()
-            fbo = renderer.draw(scene)
-            ctx.finish()
-            t1 = time.perf_counter()
-            cpu_ms[i].append((time.process_time() - c0) * 1e3)
-            fbo.read(components=3, alignment=1)
-            t2 = time.perf_counter()
-            draw_ms[i].append((t1 - t0) * 1e3)
-            read_ms[i].append((t2 - t1) * 1e3)
-    if cpu is not None:
-        cpu.extend(statistics.median(c) for c in cpu_ms)
-    return [(statistics.median(d), statistics.median(r)) for d, r in zip(draw_ms, read_ms)]
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=1024)
@@ -100,34 +71,32 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="bench/results")
     args = ap.parse_args(argv)
 
+    from renderer.bench.timing import gl_frame, time_frames
     from renderer.gpu.pipeline import Renderer
     from renderer.scene import parse_scene
 
-    renderer = Renderer()
-    info = renderer.ctx.info
-    gl_renderer, cpu = info["GL_RENDERER"], cpu_name()
     rows = []
-    for samples in args.samples:
-        base = {"output": {"size": [args.size, args.size], "samples": samples}, "camera": {"r": 3.2},
-                "mesh": {"tessellation": args.tessellation},
-                "style": {"atlas_size": args.atlas_size, "uv_scale": 2.0}}
-        scenes = []
-        for name, shader, extra, *more in CONFIGS:
-            data = {k: dict(v) for k, v in base.items()}
-            data["style"].update(shader=shader, **extra)
-            data.update(*more)
-            scenes.append(parse_scene(data))
-        cpu = []
-        timed = time_frames(renderer, scenes, args.frames, cpu=cpu)
-        for (name, shader, *_), (draw, read), cpu_ms in zip(CONFIGS, timed, cpu):
-            rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
-                         "ms": round(draw, 2), "readback_ms": round(read, 2), "cpu_ms": round(cpu_ms, 2)})
-            print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)
+    with Renderer() as renderer:
+        gl_renderer, cpu = renderer.ctx.info["GL_RENDERER"], cpu_name()
+        for samples in args.samples:
+            base = {"output": {"size": [args.size, args.size], "samples": samples}, "camera": {"r": 3.2},
+                    "mesh": {"tessellation": args.tessellation},
+                    "style": {"atlas_size": args.atlas_size, "uv_scale": 2.0}}
+            scenes = []
+            for name, shader, extra, *more in CONFIGS:
+                data = {k: dict(v) for k, v in base.items()}
+                data["style"].update(shader=shader, **extra)
+                data.update(*more)
+                scenes.append(parse_scene(data))
+            times = time_frames([gl_frame(renderer, s) for s in scenes], frames=args.frames)
+            for (name, shader, *_), t in zip(CONFIGS, times):
+                draw, read = t["ms"], t["readback_ms"]
+                rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
+                             "ms": round(draw, 2), "readback_ms": round(read, 2)})
+                print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)
     for row in rows:
-        phong = next(r for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
-        row["vs_phong"] = round(row["ms"] / phong["ms"], 3)
-        row["cpu_vs_phong"] = round(row["cpu_ms"] / phong["cpu_ms"], 3)
-    renderer.release()
+        phong = next(r["ms"] for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
+        row["vs_phong"] = round(row["ms"] / phong, 3)
 
     date = dt.date.today().isoformat()
     out = Path(args.out)
@@ -143,12 +112,10 @@ def main(argv=None) -> int:
     lines = [f"# Shader frame times, teapot {args.size}², {date}", "",
              f"- GL_RENDERER: `{gl_renderer}`", f"- CPU: {cpu}",
              f"- medians of {args.frames} frames after 2 warm-up frames, each bounded by ctx.finish(); "
-             "readback (glReadPixels RGB8) timed separately; CPU ms = process CPU time of the draw "
-             "(all threads, llvmpipe's included: less disturbed by other processes on a busy machine)", "",
-             "| samples | config | ms/frame | readback ms | × phong (fragment) | CPU ms | CPU × phong |",
-             "|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} "
-              f"| {r['cpu_ms']:.2f} | {r['cpu_vs_phong']:.2f} |" for r in rows]
+             "readback (glReadPixels RGB8) timed separately", "",
+             "| samples | config | ms/frame | readback ms | × phong (fragment) |", "|---|---|---|---|---|"]
+    lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} |"
+              for r in rows]
     atomic_write_bytes(out / f"shaders_{date}.md", ("\n".join(lines) + "\n").encode())
     for samples in args.samples:
         pen = next(r for r in rows if r["samples"] == samples and r["config"].startswith("penink array trilinear blend silhouettes"))

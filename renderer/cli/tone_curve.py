@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from hatchgen.errors import InputError, MeasurementError
+from hatchgen.names import PRESET_NAMES
 
 __all__ = ["tone_curve", "plot_curve", "run_tone_curve"]
 
@@ -55,24 +56,17 @@ def run_tone_curve(scene, atlas, *, window="auto", renderer=None) -> dict:
     """Render ``scene`` with ``atlas`` and return the tone-curve stats (see :mod:`renderer.measure.tonecurve`)."""
     from renderer.measure.compare import measure_tone
 
-    own = renderer is None
-    if own:
-        from renderer.gpu.pipeline import Renderer
+    from renderer.gpu.pipeline import renderer_or_new
 
-        renderer = Renderer()
-    try:
-        stats = measure_tone(renderer, scene, atlas, window=window)
-    finally:
-        if own:
-            renderer.release()
+    with renderer_or_new(renderer) as r:
+        stats = measure_tone(r, scene, atlas, window=window)
     stats.pop("frame")
     return stats
 
 
 @click.command("tone-curve")
 @click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | p | o | i | u | an atlas .json "
-                              "(default: the scene's)")
+@click.option("--atlas", help=f"{' | '.join(PRESET_NAMES)} | an atlas .json (default: the scene's)")
 @click.option("--mode", type=click.Choice(["seed", "array"]), help="pen-and-ink mode (default: the scene's)")
 @click.option("--size", help="WxH, each side 32..4096 (default: the scene's, 512x512 for the sphere)")
 @click.option("--window", default="auto", show_default=True,
