@@ -37,6 +37,7 @@ def test_meshes() -> dict:
 
 
 def measure(renderer, mesh, style: dict, *, size: int, flicker_frames: int) -> dict:
+    from hatchgen.pixels import brightness
     from hatchgen.presets import load_atlas
     from renderer.measure import stroke_metrics as sm
     from renderer.measure import tonecurve as tc
@@ -45,7 +46,7 @@ def measure(renderer, mesh, style: dict, *, size: int, flicker_frames: int) -> d
     from renderer.scene import parse_scene
 
     s = parse_scene({"output": {"size": [size, size]}, "style": style})
-    image, g = tc.brightness(renderer.render(s, mesh=mesh)), renderer.gbuffer(s, mesh=mesh)
+    image, g = brightness(renderer.render(s, mesh=mesh)), renderer.gbuffer(s, mesh=mesh)
     scale = sm.stroke_scale(image, g["mask"], g["lighting"])
     seam = sm.seam_share(image, g["mask"], lighting=g["lighting"], normal=g["normal"], position=g["position"],
                          eye=g["eye"])
@@ -54,7 +55,7 @@ def measure(renderer, mesh, style: dict, *, size: int, flicker_frames: int) -> d
     atlas = load_atlas(st.atlas, size=st.atlas_size, tones=st.tones, mips=st.mips, seed=st.atlas_seed)
     gt = renderer.gbuffer(ts, mesh=mesh)
     window = tc.stroke_window(atlas.levels[0], atlas.darkness()[:, 0], gt["uv"], gt["mask"])
-    curve = tc.tone_curve(gt["lighting"], tc.brightness(renderer.render(ts, mesh=mesh)), gt["mask"], window=window)
+    curve = tc.tone_curve(gt["lighting"], brightness(renderer.render(ts, mesh=mesh)), gt["mask"], window=window)
     row = {"width_px": scale["width"], "period_px": scale["period"], "seam_share": seam["seam_share"],
            "spearman": curve["spearman"], "reversal": curve["reversal"], "flicker": float("nan")}
     if flicker_frames:

@@ -11,6 +11,7 @@ import pytest
 
 from hatchgen.errors import InputError
 from renderer.measure import stroke_metrics as sm
+from hatchgen.pixels import brightness
 from renderer.measure import tonecurve as tc
 from renderer.meshes import load_mesh, sphere
 from renderer.meshes.shapes import blob, sphere_with_uv, torus_knot
@@ -33,7 +34,7 @@ def reference():
 
 def frame(renderer, mesh, **style):
     s = parse_scene({"output": {"size": [SIZE, SIZE]}, "style": style})
-    return tc.brightness(renderer.render(s, mesh=mesh)), renderer.gbuffer(s, mesh=mesh)
+    return brightness(renderer.render(s, mesh=mesh)), renderer.gbuffer(s, mesh=mesh)
 
 
 def scale_of(renderer, mesh, **style):
@@ -96,7 +97,7 @@ def test_tone_curves_stay_monotone_on_every_mesh(renderer, gl_ctx, meshes, name)
     g = renderer.gbuffer(scene, mesh=meshes[name])
     image = renderer.render(scene, mesh=meshes[name])
     window = tc.stroke_window(atlas.levels[0], atlas.darkness()[:, 0], g["uv"], g["mask"])
-    stats = tc.tone_curve(g["lighting"], tc.brightness(image), g["mask"], window=window)
+    stats = tc.tone_curve(g["lighting"], brightness(image), g["mask"], window=window)
     assert stats["spearman"] >= 0.99 and stats["reversal"] <= 0.03, stats
 
 
