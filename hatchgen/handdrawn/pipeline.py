@@ -293,6 +293,18 @@ def _scan_fixes(scan: dict) -> list:
     return out
 
 
+def _params(infos, chosen, curves, scan, *, licence, nested, seamless, contrast, resampled, crops) -> dict:
+    """The atlas provenance (``Atlas.params``); the scan report only when a clean-up step changed something."""
+    params = {"sources": [info["file"] for info in infos],
+              "tone_sources": [infos[i]["file"] for i in chosen["picks"]],
+              "licence": licence or LICENCE_NOTE, "nested": bool(nested), "seamless": bool(seamless),
+              "contrast_levels": bool(contrast),
+              "curves": [{"curve": c["curve"], "blur": c["blur"]} for c in curves], "resampled": resampled}
+    if any(_scan_fixes(scan)) or crops:
+        params["scan"] = scan
+    return params
+
+
 def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contrast_levels=False, seamless=True,
                  nested=True, name="handdrawn", licence=None, flat_field=True, deskew=True, crop_border=True,
                  angle=None, crops=None):
@@ -301,15 +313,13 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
     Parameters
     ----------
     sources : path, list of paths / folders, or list of 2-D arrays
-        Tone images in any order (folders are read in natural order), or with
-        ``split`` one strip image.
+        Tone images in any order (folders in natural order), or with ``split`` one strip image.
     tones : int
         Number of tones T of the atlas.
     targets : sequence of float, optional
         Target darkness per tone; default :func:`default_targets`.
     size : int, optional
-        Side of level 0 (power of two, 32..4096); default the power of two
-        nearest the input side.
+        Side of level 0 (power of two, 32..4096); default the power of two nearest the input side.
     split : int, optional
         Cut the single source into this many equal tiles along its longer side.
     contrast_levels : bool
@@ -317,8 +327,7 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
     seamless : bool
         Make tiles tileable where their seam ratio exceeds ``SEAM_FIX_ABOVE``.
     nested : bool
-        Composite each tone under the lighter one (pixelwise minimum) so ink
-        never disappears in a darker tone.
+        Composite each tone under the lighter one (pixelwise minimum): ink never disappears.
     name : str
         Atlas name (file stem on export).
     licence : str, optional
@@ -367,13 +376,8 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
                                         seam_rows=seam_rows, cuts=cuts)
     level0 = to_level0(calibrated, targets, [infos[i]["file"] for i in chosen["picks"]])
     chain = mip_chain(level0, contrast=contrast_levels, fixed=fixed, notes=notes)
-    params = {"sources": [info["file"] for info in infos],
-              "tone_sources": [infos[i]["file"] for i in chosen["picks"]],
-              "licence": licence or LICENCE_NOTE, "nested": bool(nested), "seamless": bool(seamless),
-              "contrast_levels": bool(contrast_levels),
-              "curves": [{"curve": c["curve"], "blur": c["blur"]} for c in curves], "resampled": resampled}
-    if any(_scan_fixes(scan)) or crops:
-        params["scan"] = scan
+    params = _params(infos, chosen, curves, scan, licence=licence, nested=nested, seamless=seamless,
+                     contrast=contrast_levels, resampled=resampled, crops=crops)
     atlas = Atlas(levels=chain, style="handdrawn", targets=targets, mips="box", seed=0, name=name, params=params)
     report = build_report(name=name, infos=infos, chosen=chosen, targets=targets, side=side, resampled=resampled,
                           scan=scan, curves=curves, seam_rows=seam_rows, cuts=cuts, level0=level0, chain=chain,
