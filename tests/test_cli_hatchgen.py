@@ -221,3 +221,4 @@ def test_real_atlas_byte_identical_across_processes(tmp_path):
             assert pa.read_bytes() == pb.read_bytes(), rel
     proc = run("measure", "a/crosshatch.json", "--json", cwd=tmp_path)
     assert proc.returncode == 0 and json.loads(proc.stdout)["monotone"] is True
+

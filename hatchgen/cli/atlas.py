@@ -8,6 +8,7 @@ import click
 from hatchgen.cli import nonempty_path
 
 from hatchgen.errors import InputError
+from hatchgen.names import STYLES
 
 SIZE_RANGE = (32, 4096)
 TONES_RANGE = (2, 16)
@@ -77,7 +78,7 @@ Writes DIR/NAME.json, DIR/NAME/tone{t}_level{l}.png, DIR/NAME_strip.png and
 DIR/NAME.ktx2 (NAME defaults to the style); prints the JSON path on stdout.
 Exit codes: 0 written, 2 bad input (one line on stderr, nothing written).""",
 )
-@click.option("--style", default="crosshatch", show_default=True, help="crosshatch, stipple or bricks.")
+@click.option("--style", default=STYLES[0], show_default=True, help="crosshatch, stipple or bricks.")
 @click.option("--size", default=256, show_default=True, type=int, help="Tile side, a power of two 32..4096.")
 @click.option("--tones", default=5, show_default=True, type=int, help="Number of tones, 2..16 (tone 0 = paper).")
 @click.option("--targets", default=None, metavar="D0,D1,...",
@@ -98,8 +99,8 @@ def atlas(style, size, tones, targets, mips, seed, supersample, name, out_dir):
     t0 = time.perf_counter()
     validate_atlas_args(style, size, tones, mips, seed, supersample)
     target_values = parse_targets(targets, tones)
-    name = check_name(style if name is None else name)
-    precheck_out_dir(out_dir)
+    name = check_name(style if name is None else name, what="--name")
+    precheck_out_dir(out_dir, what="--out")
     from hatchgen.tam import make_atlas
 
     result = make_atlas(style, size=size, tones=tones, targets=target_values, mips=mips, seed=seed,

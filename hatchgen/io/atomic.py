@@ -13,20 +13,32 @@ from pathlib import Path
 
 from hatchgen.errors import InputError
 
-__all__ = ["atomic_write_bytes", "staging_dir", "check_writable_dir"]
+__all__ = ["atomic_write_bytes", "staging_dir", "check_writable_dir", "named_error"]
 
 
-def check_writable_dir(path: Path, *, what: str = "--out") -> Path:
+def named_error(what: str, detail: str) -> InputError:
+    """An InputError about ``what``: a keyword (``out_dir``; the command line names its flag), or a label
+    already meant for the reader (``--out``, ``cache directory``), which prefixes the message as it is.
+
+    >>> str(named_error("out_dir", "x")), named_error("out_dir", "x").keyword, str(named_error("--out", "x"))
+    ('out_dir: x', 'out_dir', '--out: x')
+    """
+    if what.isidentifier():
+        return InputError(detail, keyword=what)
+    return InputError(f"{what}: {detail}")
+
+
+def check_writable_dir(path: Path, *, what: str = "path") -> Path:
     """Create ``path`` if needed and check it can be written; raise InputError if not."""
     path = Path(path)
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"{what}: cannot create directory '{path}' ({exc.strerror or exc})") from None
+        raise named_error(what, f"cannot create directory '{path}' ({exc.strerror or exc})") from None
     if not path.is_dir():
-        raise InputError(f"{what}: '{path}' is not a directory")
+        raise named_error(what, f"'{path}' is not a directory")
     if not os.access(path, os.W_OK | os.X_OK):
-        raise InputError(f"{what}: directory '{path}' is not writable")
+        raise named_error(what, f"directory '{path}' is not writable")
     return path
 
 
@@ -72,7 +84,7 @@ def _probe_writable(parent: Path) -> bool:
     return True
 
 
-def check_output_file(path, *, what: str = "--out", suffixes=(".png",), inputs=()) -> Path:
+def check_output_file(path, *, what: str = "path", suffixes=(".png",), inputs=()) -> Path:
     """Check an output file path before any work is done; raise InputError if it cannot be written.
 
     The directory must exist and be writable, the suffix must be one of ``suffixes``
@@ -87,23 +99,23 @@ def check_output_file(path, *, what: str = "--out", suffixes=(".png",), inputs=(
     >>> check_output_file(d / "a.txt")
     Traceback (most recent call last):
     ...
-    hatchgen.errors.InputError: --out: 'a.txt' is not a .png file name (allowed: *.png)
+    hatchgen.errors.InputError: path: 'a.txt' is not a .png file name (allowed: *.png)
     """
     path = Path(path)
     allowed = ", ".join(f"*{s}" for s in suffixes)
     if path.suffix.lower() not in suffixes:
-        raise InputError(f"{what}: {path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})")
+        raise named_error(what, f"{path.name!r} is not a {'/'.join(suffixes)} file name (allowed: {allowed})")
     parent = path.parent if str(path.parent) else Path(".")
     if parent.exists() and not parent.is_dir():
-        raise InputError(f"{what}: '{parent}' is not a directory (allowed: a file in an existing, writable directory)")
+        raise named_error(what, f"'{parent}' is not a directory (allowed: a file in an existing, writable directory)")
     if not parent.is_dir():
-        raise InputError(f"{what}: directory '{parent}' does not exist (allowed: a file in an existing, writable directory)")
+        raise named_error(what, f"directory '{parent}' does not exist (allowed: a file in an existing, writable directory)")
     if path.is_dir():
-        raise InputError(f"{what}: '{path}' is a directory (allowed: a file name)")
+        raise named_error(what, f"'{path}' is a directory (allowed: a file name)")
     if not _probe_writable(parent) or (path.exists() and not os.access(path, os.W_OK)):
-        raise InputError(f"{what}: '{path}' is not writable (allowed: a file in a writable directory)")
+        raise named_error(what, f"'{path}' is not writable (allowed: a file in a writable directory)")
     target = path.resolve()
     for item in inputs:
         if item is not None and Path(item).resolve() == target:
-            raise InputError(f"{what}: '{path}' is also an input (allowed: a path that is not read by this command)")
+            raise named_error(what, f"'{path}' is also an input (allowed: a path that is not read by this command)")
     return path
