@@ -128,10 +128,13 @@ class EdgeTruths:
     """Edge masks per (size, camera, mesh, crease angle), computed once."""
 
     def __init__(self, renderer):
-        self.renderer, self._cache = renderer, {}
+        from renderer.gpu.cache import PerObject
+
+        self.renderer, self._per_mesh = renderer, PerObject()   # mesh object -> {key: mask}
 
     def mask(self, scene, *, mesh=None) -> np.ndarray:
-        key = (scene.output.size, repr(scene.camera), scene.mesh, scene.style.crease_angle, id(mesh))
-        if key not in self._cache:
-            self._cache[key] = geometric_edges(self.renderer, scene, mesh=mesh)
-        return self._cache[key]
+        cache = self._per_mesh.get(mesh, dict)
+        key = (scene.output.size, repr(scene.camera), scene.mesh, scene.style.crease_angle)
+        if key not in cache:
+            cache[key] = geometric_edges(self.renderer, scene, mesh=mesh)
+        return cache[key]

@@ -172,42 +172,42 @@ def reference_error(renderer, scene, image, *, mesh=None) -> float:
 
 
 class Truths:
-    """Ground-truth images, turntables and coverage masks, computed once per scene and mesh."""
+    """Ground-truth images, turntables and coverage masks, computed once per scene and mesh (the mesh object
+    itself: a cache per mesh, renderer.gpu.cache.PerObject)."""
 
     def __init__(self, renderer, *, supersample=SUPERSAMPLE):
-        self.renderer, self.supersample, self._cache = renderer, supersample, {}
+        from renderer.gpu.cache import PerObject
 
-    def _key(self, kind, scene, mesh, *extra):
-        return (kind, repr(scene.to_dict()), id(mesh)) + extra
+        self.renderer, self.supersample, self._per_mesh = renderer, supersample, PerObject()
+
+    def _entry(self, mesh, key, make):
+        cache = self._per_mesh.get(mesh, dict)
+        if key not in cache:
+            cache[key] = make()
+        return cache[key]
 
     def image(self, scene, *, mesh=None) -> np.ndarray:
         t = truth_scene(scene, factor=truth_factor(scene, supersample=self.supersample))
-        key = self._key("image", t, mesh)
-        if key not in self._cache:
-            f = t.output.size[0] // scene.output.size[0]
-            self._cache[key] = area_downsample(self.renderer.render(t, mesh=mesh), f)
-        return self._cache[key]
+        f = t.output.size[0] // scene.output.size[0]
+        return self._entry(mesh, ("image", repr(t.to_dict())),
+                           lambda: area_downsample(self.renderer.render(t, mesh=mesh), f))
 
     def turntable(self, scene, *, frames: int, degrees: float, mesh=None) -> list:
         from renderer.measure.turntable import render_turntable
 
         t = truth_scene(scene, factor=truth_factor(scene, supersample=self.supersample))
-        key = self._key("turntable", t, mesh, frames, degrees)
-        if key not in self._cache:
-            f = t.output.size[0] // scene.output.size[0]
-            self._cache[key] = render_turntable(self.renderer, t, frames=frames, degrees=degrees, mesh=mesh,
-                                                transform=lambda im: area_downsample(im, f))
-        return self._cache[key]
+        f = t.output.size[0] // scene.output.size[0]
+        return self._entry(mesh, ("turntable", repr(t.to_dict()), frames, degrees),
+                           lambda: render_turntable(self.renderer, t, frames=frames, degrees=degrees, mesh=mesh,
+                                                    transform=lambda im: area_downsample(im, f)))
 
     def mask(self, scene, *, mesh=None) -> np.ndarray:
-        key = ("mask", scene.output.size, repr(scene.camera), scene.mesh, id(mesh))
-        if key not in self._cache:
-            self._cache[key] = coverage(self.renderer.gbuffer(scene, mesh=mesh)["mask"], dilate=1)
-        return self._cache[key]
+        return self._entry(mesh, ("mask", scene.output.size, repr(scene.camera), scene.mesh),
+                           lambda: coverage(self.renderer.gbuffer(scene, mesh=mesh)["mask"], dilate=1))
 
 
 def flat_draw(renderer, scene, *, mesh=None):
-    """Draw ``scene`` with ``shader = SHADER.flat`` (the ink colour per fragment): the fill-rate floor.
+    """Draw ``scene`` with ``shader = "flat"`` (the ink colour per fragment): the fill-rate floor.
 
     Same vertex stage, framebuffer, depth test and MSAA as the scene itself; returns the
     resolved framebuffer.
