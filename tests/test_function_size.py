@@ -1,9 +1,8 @@
 """No function outside tests/ is over 80 lines (the project's style rule), checked with ast over hatchgen/,
 renderer/, bench/ and assets/readme/.
 
-Allow-listed: ``hatchgen/handdrawn/pipeline.py:import_tones`` (86 lines): the ``scans`` work owns
-hatchgen/handdrawn/ and split import_tones from 193 lines into its named steps; what is left is 6 lines
-over. Remove it from ALLOWED when it is under 80.
+Nothing is allow-listed: ``import_tones`` (193 lines before) was split into its named steps by the scans
+work (hatchgen/handdrawn/pipeline.py), which the house refactor left to it.
 """
 from __future__ import annotations
 
@@ -12,7 +11,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_LINES = 80
-ALLOWED = {"hatchgen/handdrawn/pipeline.py:import_tones"}
+ALLOWED: set = set()
 
 
 def long_functions(source: str, *, limit: int = MAX_LINES) -> list:
