@@ -28,13 +28,10 @@ def main(argv=None) -> int:
     p.add_argument("--name", default="render_bench_aa_rows")
     a = p.parse_args(argv)
     size = tuple(int(v) for v in a.size.lower().split("x"))
-    renderer = Renderer()
-    try:
+    with Renderer() as renderer:
         info = machine_info(gl_renderer=renderer.ctx.info["GL_RENDERER"])
         rows = ba.aa_comparison(renderer, Truths(renderer), EdgeTruths(renderer), size=size, frames=a.frames,
                                 log=print)
-    finally:
-        renderer.release()
     machine = {c: info[c] for c in ("renderer", "cpu", "gpu", "date")}
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
