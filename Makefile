@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 OUT    ?= out
 
-.PHONY: demo test sysdeps install install-test view bench goldens clean
+.PHONY: demo test sysdeps install install-test install-video install-bench view bench bench-peer goldens clean
 
 sysdeps:
 	@sh .ci/sysdeps.sh
@@ -19,10 +19,22 @@ $(VENV)/.installed-test: $(VENV)/.installed
 	$(BIN)/python -m pip install -q -e '.[test]'
 	touch $@
 
+# the video extra (imageio-ffmpeg): hatchrender turntable --out *.mp4
+$(VENV)/.installed-video: $(VENV)/.installed
+	$(BIN)/python -m pip install -q -e '.[video]'
+	touch $@
+
+# the benchmark's peer row: the bench extra, then pyrender without its PyOpenGL==3.1.0 pin
+$(VENV)/.installed-bench: $(VENV)/.installed
+	$(BIN)/python -m pip install -q -e '.[bench]' && $(BIN)/python -m pip install -q --no-deps 'pyrender==0.1.45'
+	touch $@
+
 install: $(VENV)/.installed
 install-test: $(VENV)/.installed-test
+install-video: $(VENV)/.installed-video
+install-bench: $(VENV)/.installed-bench
 
-demo: sysdeps install
+demo: sysdeps install-video
 	$(BIN)/python -m renderer.demo --out $(OUT)
 
 test: install-test
@@ -32,10 +44,13 @@ test: install-test
 view: install
 	$(BIN)/hatchrender view
 
-bench: sysdeps install
-	$(BIN)/python -m pip install -q -e '.[bench]' && $(BIN)/python -m pip install -q --no-deps 'pyrender==0.1.45'
+bench: sysdeps install-bench
 	$(BIN)/hatchgen bench --out bench/results
 	$(BIN)/hatchrender bench --out bench/results
+
+# only the render done-when figures with the pyrender peer row (256² sweep, a few minutes)
+bench-peer: sysdeps install-bench
+	$(BIN)/hatchrender bench --quick --out bench/results
 
 goldens: sysdeps install-test
 	HATCHGEN_REGEN_GOLDENS=1 $(BIN)/python -m pytest -q tests/test_golden.py

@@ -39,18 +39,23 @@ def _one_line(text: str) -> str:
 def run_cli(group, prog: str, argv=None) -> int:
     """Run a click group; map errors to one-line messages and exit codes.
 
-    ``--debug`` anywhere on the command line re-raises with the full traceback.
+    ``--debug`` anywhere on the command line re-raises with the full traceback. A bare ``prog`` (no
+    command) prints the help page on stdout and returns 0, like ``prog --help``.
     """
     import click
 
     args = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in args or os.environ.get("HATCHGEN_DEBUG") == "1"
     args = [a for a in args if a != "--debug"]
+    no_args = getattr(click.exceptions, "NoArgsIsHelpError", ())
     try:
         rv = group.main(args=args, prog_name=prog, standalone_mode=False)
         return int(rv or 0) if isinstance(rv, int) else 0
     except click.exceptions.Exit as exc:
         return exc.exit_code
+    except no_args as exc:  # a bare `hatchgen`: the normal help page, as with --help
+        click.echo(exc.ctx.get_help())
+        return 0
     except click.exceptions.Abort:
         print(f"{prog}: aborted", file=sys.stderr)
         return 130

@@ -10,7 +10,7 @@
   ``i`` = comic, ``u`` = bricks;
 - a path to an atlas ``.json`` written by :func:`hatchgen.io.png_json.write_atlas`.
 
-Cache: directory ``cache_dir`` or ``$HATCHGEN_CACHE`` or ``~/.cache/hatchgen``.
+Cache: directory ``cache_dir`` or ``$HATCHGEN_CACHE`` or ``$XDG_CACHE_HOME/hatchgen`` or ``~/.cache/hatchgen``.
 An entry is keyed by a SHA-256 of all parameters plus :data:`GENERATOR_VERSION`
 (and ``hatchgen.tam.GENERATOR_VERSION`` when the generator defines one), so a
 change of generator invalidates old entries. Atlases are stored with
@@ -54,11 +54,22 @@ def handdrawn_dir() -> Path:
 
 
 def cache_root(cache_dir=None) -> Path:
-    """The cache directory: ``cache_dir``, else ``$HATCHGEN_CACHE``, else ``~/.cache/hatchgen``."""
+    """The cache directory: ``cache_dir``, else ``$HATCHGEN_CACHE``, else ``$XDG_CACHE_HOME/hatchgen``
+    (an absolute ``XDG_CACHE_HOME`` only, as the XDG base directory spec says), else ``~/.cache/hatchgen``.
+
+    Examples
+    --------
+    >>> str(cache_root("/tmp/mine"))
+    '/tmp/mine'
+    """
     if cache_dir is not None:
         return Path(cache_dir)
     env = os.environ.get("HATCHGEN_CACHE")
-    return Path(env) if env else Path.home() / ".cache" / "hatchgen"
+    if env:
+        return Path(env)
+    xdg = os.environ.get("XDG_CACHE_HOME", "")
+    base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
+    return base / "hatchgen"
 
 
 def _version() -> str:
@@ -121,7 +132,7 @@ def load_atlas(spec, *, size=512, tones=5, mips="strokes", seed=0, cache_dir=Non
     size, tones, mips, seed :
         Parameters of generated presets (ignored for hand-drawn sets and paths).
     cache_dir : path-like, optional
-        Cache directory (default ``$HATCHGEN_CACHE`` or ``~/.cache/hatchgen``).
+        Cache directory (default :func:`cache_root`).
     what : str
         Name of the input in error messages (e.g. ``--atlas`` or ``[style].atlas``).
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from hatchgen.resources import package_dir
 
-__all__ = ["shader_dir", "mesh_path", "scene_dir", "scene_names", "scene_path"]
+__all__ = ["shader_dir", "mesh_path", "scene_dir", "scene_names", "scene_path", "scene_summary"]
 
 
 def shader_dir() -> Path:
@@ -40,3 +40,17 @@ def scene_names() -> list[str]:
 def scene_path(name: str) -> Path:
     """The file of the shipped scene ``name`` (no check that it exists)."""
     return scene_dir() / f"{name}.toml"
+
+
+def scene_summary(name: str) -> str:
+    """The first comment line of the shipped scene ``name``, without the ``#`` ('' when it has none).
+
+    Examples
+    --------
+    >>> scene_summary("sphere_tone")
+    'A lit sphere for tone curves: brightness should rise monotonically with the lighting.'
+    """
+    for line in scene_path(name).read_text(encoding="utf-8").splitlines():
+        if line.strip().startswith("#"):
+            return line.strip().lstrip("#").strip()
+    return ""

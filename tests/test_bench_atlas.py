@@ -124,8 +124,10 @@ def test_cli_quick_small(tmp_path, capsys, monkeypatch):
     captured = capsys.readouterr()
     assert sorted(p.name for p in out.iterdir()) == [
         "atlas_bench_quick.csv", "atlas_bench_quick.md", "atlas_bench_quick.png"]
-    assert captured.out == (out / "atlas_bench_quick.md").read_text()
-    body = [line for line in captured.out.splitlines() if line.startswith("| ") and "bricks size=32" in line]
+    # stdout: the paths written, one per line; the table (for people) on stderr
+    assert captured.out.splitlines() == [str(out / f"atlas_bench_quick.{ext}") for ext in ("csv", "md", "png")]
+    assert (out / "atlas_bench_quick.md").read_text() in captured.err
+    body = [line for line in captured.err.splitlines() if line.startswith("| ") and "bricks size=32" in line]
     assert len(body) == 9 and any(line.startswith(f"| {STAR} |") for line in body)
 
 

@@ -55,9 +55,9 @@ def test_import_writes_the_atlas_contract_and_reports_json(tmp_path, capsys):
     assert measure_atlas(atlas)["monotone"]
 
 
-def test_human_report_goes_to_stderr(tmp_path, capsys):
+def test_human_report_goes_to_stderr_and_the_path_to_stdout(tmp_path, capsys):
     rc, out, err = _run(capsys, _tones(tmp_path), "--name", "h", "--out", tmp_path / "o", "--tones", "3")
-    assert rc == 0 and out == ""
+    assert rc == 0 and out == f"{tmp_path / 'o' / 'h.json'}\n"
     assert "nesting loss" in err and "tone drift per level" in err and "seam before -> after" in err
 
 

@@ -88,6 +88,22 @@ def test_env_cache_dir_and_damaged_entry(fake_tam, tmp_path, monkeypatch):
     assert read_atlas(entry / "bricks.json").tones == 2  # the entry was repaired
 
 
+def test_cache_follows_xdg_cache_home_and_hatchgen_cache_wins(fake_tam, tmp_path, monkeypatch):
+    monkeypatch.delenv("HATCHGEN_CACHE", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    presets.load_atlas("bricks", size=32, tones=2)
+    assert presets.cache_root() == tmp_path / "xdg" / "hatchgen"
+    assert len(list((tmp_path / "xdg" / "hatchgen").iterdir())) == 1
+    monkeypatch.setenv("HATCHGEN_CACHE", str(tmp_path / "mine"))
+    assert presets.cache_root() == tmp_path / "mine"
+    presets.load_atlas("bricks", size=32, tones=2)
+    assert len(list((tmp_path / "mine").iterdir())) == 1
+    monkeypatch.delenv("HATCHGEN_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", "relative/cache")  # the XDG spec: a relative value is ignored
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert presets.cache_root() == tmp_path / "home" / ".cache" / "hatchgen"
+
+
 def test_seed_keys_and_handdrawn(fake_tam, tmp_path, monkeypatch):
     atlas = presets.load_atlas("o", size=32, tones=2, cache_dir=tmp_path)
     assert fake_tam.CALLS[-1][0] == "crosshatch" and atlas.style == "crosshatch"

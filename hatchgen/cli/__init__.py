@@ -24,6 +24,11 @@ def nonempty_path(ctx, param, value):
     return value
 
 
+def main_module(group, prog: str) -> None:
+    """``python -m hatchgen`` / ``python -m renderer``: run ``group`` as ``prog`` and exit with its code."""
+    raise SystemExit(run_cli(group, prog))
+
+
 class LazyGroup(click.Group):
     """A click group whose subcommands live in their own modules, imported on demand."""
 
@@ -51,8 +56,18 @@ class LazyGroup(click.Group):
             formatter.write_dl(rows)
 
 
-@click.group(cls=LazyGroup, commands_map=COMMANDS, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(package_name="hatchgen", prog_name="hatchgen")
+GROUP_EPILOG = """\b
+stdout: the path of each result written, one per line (--json: one JSON document);
+messages, tables and progress go to stderr. Add --debug to any command to see a
+traceback instead of a one-line error.
+\b
+Exit codes: 0 success, 2 bad input (one line on stderr, nothing written),
+3 a measurement outside its bound."""
+
+
+@click.group(cls=LazyGroup, commands_map=COMMANDS, context_settings={"help_option_names": ["-h", "--help"]},
+             epilog=GROUP_EPILOG)
+@click.version_option(package_name="hatchgen", prog_name="hatchgen", help="Show the version and exit.")
 def cli():
     """Procedural toon ramps and pen-and-ink tone atlases.
 
@@ -61,8 +76,7 @@ def cli():
       hatchgen atlas --style crosshatch --size 512 --out out/atlases
       hatchgen measure out/atlases/crosshatch.json
       hatchgen ramp --kind diffuse --bands 3 --out out/ramps
-
-    Add --debug to any command to see a traceback instead of a one-line error.
+      hatchgen COMMAND --help
     """
 
 

@@ -1,23 +1,15 @@
 """``hatchgen atlas``: generate a tone atlas and write PNG levels, strip, KTX2 and JSON."""
 from __future__ import annotations
 
-import difflib
-
 import click
 
-from hatchgen.cli import nonempty_path
-
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, NamedChoice, closest, out_dir_callback
+from hatchgen.atlas import MIP_MODES, STYLES
 from hatchgen.errors import InputError
 
 SIZE_RANGE = (32, 4096)
 TONES_RANGE = (2, 16)
 SUPERSAMPLE_RANGE = (1, 8)
-
-
-def closest(value, allowed) -> str:
-    """``"; did you mean 'x'?"`` for the closest allowed name, or an empty string."""
-    match = difflib.get_close_matches(str(value), list(allowed), n=1, cutoff=0.5)
-    return f"; did you mean '{match[0]}'?" if match else ""
 
 
 def parse_targets(text, tones: int):
@@ -43,8 +35,6 @@ def parse_targets(text, tones: int):
 
 def validate_atlas_args(style, size, tones, mips, seed, supersample) -> None:
     """Check the atlas arguments before anything is generated or written."""
-    from hatchgen.atlas import MIP_MODES, STYLES
-
     if style not in STYLES:
         raise InputError(f"--style: {style!r} is not a style (allowed: {', '.join(STYLES)}){closest(style, STYLES)}")
     lo, hi = SIZE_RANGE
@@ -64,8 +54,8 @@ def validate_atlas_args(style, size, tones, mips, seed, supersample) -> None:
 
 @click.command(
     "atlas",
-    context_settings={"help_option_names": ["-h", "--help"]},
-    epilog="""\b
+    cls=Command,
+    epilog=f"""\b
 Examples:
   hatchgen atlas --style crosshatch --size 512 --out out/atlases
   hatchgen atlas --style stipple --size 256 --tones 7 --seed 3 --out out/atlases
@@ -73,21 +63,24 @@ Examples:
   hatchgen atlas --style crosshatch --tones 5 --targets 0.03,0.2,0.4,0.6,0.8 --out out/atlases
 
 \b
-Writes DIR/NAME.json, DIR/NAME/tone{t}_level{l}.png, DIR/NAME_strip.png and
-DIR/NAME.ktx2 (NAME defaults to the style); prints the JSON path on stdout.
-Exit codes: 0 written, 2 bad input (one line on stderr, nothing written).""",
+Writes DIR/NAME.json, DIR/NAME/tone{{t}}_level{{l}}.png, DIR/NAME_strip.png and
+DIR/NAME.ktx2 (NAME defaults to the style); prints the JSON path on stdout
+(it names every other file of the atlas), the summary on stderr.
+{EXIT_WRITTEN}""",
 )
-@click.option("--style", default="crosshatch", show_default=True, help="crosshatch, stipple or bricks.")
+@click.option("--style", default="crosshatch", type=NamedChoice(STYLES, what="a style"),
+              help="Stroke style: crosshatch, stipple or bricks.")
 @click.option("--size", default=256, show_default=True, type=int, help="Tile side, a power of two 32..4096.")
 @click.option("--tones", default=5, show_default=True, type=int, help="Number of tones, 2..16 (tone 0 = paper).")
 @click.option("--targets", default=None, metavar="D0,D1,...",
-              help="Target darkness per tone, increasing, in [0,1] (default: hatchgen.tam.default_targets).")
-@click.option("--mips", default="strokes", show_default=True,
+              show_default="hatchgen.tam.default_targets", help="Target darkness per tone, increasing, in [0,1].")
+@click.option("--mips", default="strokes", type=NamedChoice(MIP_MODES, what="a mip mode"),
               help="strokes (re-rendered per level, crisp), box (area-filtered) or none (level 0 only).")
 @click.option("--seed", default=0, show_default=True, type=int, help="Random seed; same seed, same bytes.")
 @click.option("--supersample", default=2, show_default=True, type=int, help="Stroke anti-aliasing factor, 1..8.")
-@click.option("--name", default=None, help="File stem (default: the style).")
-@click.option("--out", "out_dir", required=True, type=click.Path(), help="Output directory (created if needed).", callback=nonempty_path)
+@click.option("--name", default=None, show_default="the style", help="File stem of the outputs.")
+@click.option("--out", "out_dir", required=True, type=click.Path(), callback=out_dir_callback,
+              help="Output folder (created if needed); the atlas's files go inside it.")
 def atlas(style, size, tones, targets, mips, seed, supersample, name, out_dir):
     """Generate a tone atlas (tonal art map): T nested tones × a mip chain."""
     import sys

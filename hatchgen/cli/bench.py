@@ -3,29 +3,32 @@ from __future__ import annotations
 
 import click
 
-from hatchgen.cli import nonempty_path
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, out_dir_callback
 
 
 @click.command(
     "bench",
-    context_settings={"help_option_names": ["-h", "--help"]},
-    epilog="""\b
+    cls=Command,
+    epilog=f"""\b
 Examples:
   hatchgen bench --quick                      # 128..512, about a minute on 2 cores
   hatchgen bench --out bench/results          # full sweep, 128..2048
   hatchgen bench --quick --styles crosshatch,bricks --repeats 1
 
 \b
-Writes DIR/atlas_bench.csv, .md and .png (atlas_bench_quick.* with --quick)
-and prints the Markdown table. Pareto rows (per style) are marked with a star.
-Definitions of error and time: python -m pydoc hatchgen.bench""",
+Writes DIR/atlas_bench.csv, .md and .png (atlas_bench_quick.* with --quick),
+prints their paths on stdout and the Markdown table on stderr. Pareto rows
+(per style) are marked with a star.
+Definitions of error and time: python -m pydoc hatchgen.bench
+{EXIT_WRITTEN}""",
 )
 @click.option("--quick", is_flag=True, help="Sizes 128, 256, 512 and 2 repeats (full: 128..2048, 3 repeats).")
-@click.option("--out", "out_dir", callback=nonempty_path, default="bench/results", show_default=True, type=click.Path(),
-              help="Output directory.")
+@click.option("--out", "out_dir", callback=out_dir_callback, default="bench/results", type=click.Path(),
+              help="Output folder (created if needed); the result files go inside it.")
 @click.option("--styles", default="crosshatch,stipple,bricks", show_default=True,
               help="Comma-separated styles to sweep.")
-@click.option("--repeats", type=int, default=None, help="Timed repeats per configuration (median reported).")
+@click.option("--repeats", type=int, default=None, show_default="3, or 2 with --quick",
+              help="Timed repeats per configuration (median reported).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Stroke seed.")
 def bench(quick, out_dir, styles, repeats, seed):
     """Sweep atlas size, mip mode (none/box/strokes) and supersampling (1/2/4) per
@@ -57,6 +60,7 @@ def bench(quick, out_dir, styles, repeats, seed):
     notes = ["quick sweep (sizes 128, 256, 512)" if quick else "full sweep (sizes 128..2048)"]
     _, text, paths = write_atlas_results(rows, out, stem="atlas_bench_quick" if quick else "atlas_bench",
                                          info=info, notes=notes)
-    click.echo(text, nl=False)
-    click.echo("wrote " + ", ".join(str(p) for p in paths.values()), err=True)
+    click.echo(text, nl=False, err=True)
+    for path in paths.values():
+        click.echo(str(path))
     sys.stdout.flush()

@@ -6,8 +6,7 @@ from pathlib import Path
 
 import click
 
-from hatchgen.cli import nonempty_path
-
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, out_dir_callback
 from hatchgen.errors import InputError
 
 __all__ = ["import_", "format_report", "parse_targets"]
@@ -65,22 +64,29 @@ def _check_paths(sources, out_dir: Path, name: str):
             raise InputError(f"--out: writing '{name}' to '{out_dir}' would overwrite the source '{src}'")
 
 
-@click.command("import")
+@click.command("import", cls=Command, epilog=f"""\b
+Writes the same files as `hatchgen atlas` into the --out folder and prints the
+atlas JSON's path on stdout, the report on stderr (--json: the report as one
+JSON document on stdout instead, its "json" key the atlas JSON's path).
+{EXIT_WRITTEN}""")
 @click.argument("sources", nargs=-1, required=True, metavar="SOURCE...")
 @click.option("--name", required=True, help="Atlas name (file stem of the outputs).")
 @click.option("--tones", type=int, default=5, show_default=True, help="Number of tones in the atlas (2..32).")
-@click.option("--split", type=int, default=None, help="Cut one strip image into N equal tiles along its longer side.")
-@click.option("--size", type=int, default=None,
-              help="Side of level 0, a power of two 32..4096 [default: the power of two nearest the input].")
-@click.option("--targets", default=None, help="Comma-separated target darkness per tone [default: hatchgen's].")
+@click.option("--split", type=int, default=None, show_default="no split",
+              help="Cut one strip image into N equal tiles along its longer side.")
+@click.option("--size", type=int, default=None, show_default="the power of two nearest the input",
+              help="Side of level 0, a power of two 32..4096.")
+@click.option("--targets", default=None, show_default="hatchgen.tam.default_targets",
+              help="Comma-separated target darkness per tone.")
 @click.option("--contrast-levels", is_flag=True, help="Re-stretch mip levels so strokes stay visible.")
 @click.option("--nest/--no-nest", default=True, show_default=True,
               help="Composite each tone under the lighter one so ink never disappears in darker tones.")
 @click.option("--seamless/--no-seamless", default=True, show_default=True,
               help="Make tiles tileable where the seam ratio is above 1.2.")
-@click.option("--licence", default=None, help="Licence/provenance note stored in the atlas JSON.")
-@click.option("--out", "out_dir", default="out/atlases", show_default=True, help="Output directory.", callback=nonempty_path)
-@click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
+@click.option("--licence", default=None, show_default="none", help="Licence/provenance note stored in the atlas JSON.")
+@click.option("--out", "out_dir", default="out/atlases", type=click.Path(file_okay=False), callback=out_dir_callback,
+              help="Output folder (created if needed); the atlas's files go inside it.")
+@click.option("--json", "as_json", is_flag=True, help="Print the report as one JSON document on stdout.")
 def import_(sources, name, tones, split, size, targets, contrast_levels, nest, seamless, licence, out_dir, as_json):
     """Import a hand-drawn tone set (a folder, files, or one strip) as an atlas.
 
@@ -111,5 +117,5 @@ def import_(sources, name, tones, split, size, targets, contrast_levels, nest, s
         sys.stdout.write(dumps_json(jsonable(report)).decode("utf-8"))
     else:
         click.echo(format_report(report), err=True)
-        click.echo(f"wrote {json_path}", err=True)
+        click.echo(str(json_path))
     return 0

@@ -3,15 +3,19 @@ from __future__ import annotations
 
 import click
 
+from hatchgen.cli.conventions import Command
+
 
 @click.command(
     "measure",
-    context_settings={"help_option_names": ["-h", "--help"]},
+    cls=Command,
     epilog="""\b
 Examples:
   hatchgen measure out/atlases/crosshatch.json
   hatchgen measure out/atlases/stipple.json --json > stipple-metrics.json
 
+\b
+Writes no file: the report (table, or JSON with --json) goes to stdout.
 \b
 Exit codes:
   0  darkness strictly increases with tone at every level (monotone)
@@ -20,7 +24,7 @@ Exit codes:
      (the report is still printed on stdout)""",
 )
 @click.argument("atlas_json", metavar="ATLAS.json", type=click.Path())
-@click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON instead of a table.")
+@click.option("--json", "as_json", is_flag=True, help="Print the metrics as one JSON document instead of a table.")
 @click.option("--nesting-tolerance", default=1, show_default=True, type=click.IntRange(0, 255),
               help="Intensity rise (0..255) from tone t to t+1 not counted as lost ink.")
 def measure(atlas_json, as_json, nesting_tolerance):

@@ -3,11 +3,12 @@ from __future__ import annotations
 
 import click
 
-from hatchgen.cli import LazyGroup
+from hatchgen.cli import GROUP_EPILOG, LazyGroup
 from hatchgen.errors import run_cli
 
 COMMANDS = {
     "render": ("renderer.cli.render", "render", "Render a scene (or the teapot) to a PNG."),
+    "scenes": ("renderer.cli.scenes", "scenes", "List the shipped scenes (render them by name)."),
     "compare": ("renderer.cli.compare", "compare", "Render one scene with several atlases into a contact sheet + metrics."),
     "tone-curve": ("renderer.cli.tone_curve", "tone_curve", "Measure rendered tone against lighting; exit 3 when not monotone."),
     "turntable": ("renderer.cli.turntable", "turntable", "Render a turntable animation (GIF/MP4) and its flicker."),
@@ -16,17 +17,18 @@ COMMANDS = {
 }
 
 
-@click.group(cls=LazyGroup, commands_map=COMMANDS, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(package_name="hatchgen", prog_name="hatchrender")
+@click.group(cls=LazyGroup, commands_map=COMMANDS, context_settings={"help_option_names": ["-h", "--help"]},
+             epilog=GROUP_EPILOG)
+@click.version_option(package_name="hatchgen", prog_name="hatchrender", help="Show the version and exit.")
 def cli():
     """Draw meshes with hatchgen's ramps and atlases (moderngl, headless EGL or a window).
 
     \b
     Examples:
       hatchrender render --shader penink --atlas crosshatch --out out/teapot.png
-      hatchrender render assets/scenes/teapot_penink.toml --size 512x512 --out out/a.png
-
-    Add --debug to any command to see a traceback instead of a one-line error.
+      hatchrender scenes
+      hatchrender render multi_atlas_teapot --size 512x512 --out out/a.png
+      hatchrender COMMAND --help
     """
 
 

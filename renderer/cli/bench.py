@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, out_dir_callback
+
 __all__ = ["bench", "run_bench", "write_results"]
 
 SWEEP_COLUMNS = ["config", "error", "flicker", "ref_error", "ms", "readback_ms", "gpu_ms"]
@@ -106,7 +108,7 @@ def write_results(result: dict, out_dir, *, name: str) -> list:
     return paths
 
 
-@click.command("bench", context_settings={"help_option_names": ["-h", "--help"]}, epilog="""\b
+@click.command("bench", cls=Command, epilog=f"""\b
 Examples:
   hatchrender bench --quick                 # 21 configurations at 256², about 1-2 min on 2 cores
   hatchrender bench --out bench/results     # full: sizes to 2048², scaling, effect cost
@@ -114,15 +116,19 @@ Examples:
 
 \b
 Writes DIR/render_bench.csv, .md, .png, _headline.csv (+ _scaling.csv, _effects.csv in
-a full run; render_bench_quick.* with --quick) and prints the Markdown table.
-Definitions of error, flicker and time: python -m pydoc renderer.bench""")
+a full run; render_bench_quick.* with --quick); prints their paths on stdout, one per
+line, and the Markdown table on stderr. The pyrender peer row needs pyrender:
+make bench installs it (pip install --no-deps pyrender==0.1.45 plus the bench extra).
+Definitions of error, flicker and time: python -m pydoc renderer.bench
+{EXIT_WRITTEN}""")
 @click.option("--quick", is_flag=True, help="256² sweep and done-when figures only (full adds sizes to 2048², scaling, effects).")
-@click.option("--out", "out_dir", default="bench/results", show_default=True, type=click.Path(file_okay=False),
-              help="Output directory.")
-@click.option("--name", default=None, help="File name stem (default render_bench, or render_bench_quick).")
-@click.option("--headline-size", default="1024x1024", show_default=True, help="WxH of the done-when figures.")
+@click.option("--out", "out_dir", default="bench/results", type=click.Path(file_okay=False), callback=out_dir_callback,
+              help="Output folder (created if needed); the result files go inside it.")
+@click.option("--name", default=None, show_default="render_bench, or render_bench_quick", help="File name stem.")
+@click.option("--headline-size", default="1024x1024", metavar="WxH", help="Frame size of the done-when figures.")
 @click.option("--no-peer", is_flag=True, help="Skip the pyrender peer row.")
-@click.option("--frames", type=click.IntRange(1, 1000), default=None, help="Timed frames per configuration.")
+@click.option("--frames", type=click.IntRange(1, 1000), default=None, show_default="per configuration, see pydoc",
+              help="Timed frames per configuration.")
 def bench(quick, out_dir, name, headline_size, no_peer, frames):
     """Sweep filtering, MSAA, lighting, tone blending, seed/array mode and render size;
     measure error against a supersampled ground truth, turntable flicker and frame time
@@ -134,8 +140,8 @@ def bench(quick, out_dir, name, headline_size, no_peer, frames):
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     result = run_bench(quick=quick, headline_size=size, peer=not no_peer, frames=frames)
     paths = write_results(result, out_dir, name=name or ("render_bench_quick" if quick else "render_bench"))
-    click.echo(markdown_table(result["rows"], columns=SWEEP_COLUMNS))
+    click.echo(markdown_table(result["rows"], columns=SWEEP_COLUMNS), err=True)
     for note in result["notes"]:
-        click.echo(note)
+        click.echo(note, err=True)
     for p in paths:
-        _log(f"wrote {p}")
+        click.echo(str(p))

@@ -6,7 +6,13 @@ from pathlib import Path
 
 import click
 
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, NamedChoice, name_completer
 from hatchgen.errors import InputError
+from renderer.cli.common import SCENE_HELP, scene_argument
+from renderer.scene import ATLAS_PRESETS, MODES
+
+#: the modes this command measures (threshold mode has no 5-tile strip / supersampled reference here)
+PENINK_MODES = tuple(m for m in MODES if m != "threshold")
 
 __all__ = ["compare", "parse_size_range", "check_out", "load_atlases"]
 
@@ -65,16 +71,28 @@ def _label(entry) -> list:
             f"seam {f(entry['seam_ratio'], 2)}"]
 
 
-@click.command("compare")
-@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--atlas", "atlases", multiple=True, required=True,
-              help="crosshatch | stipple | bricks | pencil | comic | p | o | i | u | an atlas .json (repeat)")
-@click.option("--mode", "modes", multiple=True, type=click.Choice(["seed", "array"]),
-              help="pen-and-ink mode(s) to render (repeat; default: array)")
-@click.option("--size", help="WxH of each frame, 16..2048 (default: 512x512 for the default teapot, "
-                             "else the scene's size)")
-@click.option("--out", required=True, type=click.Path(dir_okay=False), help="contact sheet PNG")
-@click.option("--metrics", type=click.Path(dir_okay=False), help="metrics JSON")
+@click.command("compare", cls=Command, epilog=f"""\b
+Examples:
+  hatchrender compare --atlas crosshatch --atlas stipple --atlas bricks --atlas pencil \\
+      --atlas comic --mode seed --mode array --out out/sheet.png --metrics out/metrics.json
+  hatchrender compare multi_atlas_teapot --atlas pencil --size 256x256 --out out/sheet.png
+
+\b
+{SCENE_HELP}
+Prints the sheet's path (and the --metrics file's) on stdout, one per line; the
+metrics table goes to stderr.
+{EXIT_WRITTEN}""")
+@scene_argument
+@click.option("--atlas", "atlases", multiple=True, required=True, shell_complete=name_completer(lambda: ATLAS_PRESETS),
+              help="An atlas to compare (repeat): a preset (" + ", ".join(ATLAS_PRESETS) + ") or an atlas .json.")
+@click.option("--mode", "modes", multiple=True, type=NamedChoice(PENINK_MODES, what="a compare mode"),
+              show_default="array", help="Pen-and-ink mode(s) to render (repeat).")
+@click.option("--size", metavar="WxH", show_default="512x512 for the default teapot, else the scene's",
+              help="Size of each frame, each side 16..2048.")
+@click.option("--out", required=True, type=click.Path(dir_okay=False),
+              help="Output file: the contact sheet, a .png (its folder must exist).")
+@click.option("--metrics", type=click.Path(dir_okay=False), show_default="not written",
+              help="Output file: the metrics, a .json (its folder must exist).")
 def compare(scene_file, atlases, modes, size, out, metrics):
     """Render SCENE_FILE (default: the teapot, assets/scenes/teapot_penink.toml at 512x512) with every
     --atlas (and --mode) into one contact sheet.
@@ -83,12 +101,7 @@ def compare(scene_file, atlases, modes, size, out, metrics):
     its rendered tone curve on the lit sphere (Spearman, largest reversal, tonal range: see
     'hatchrender tone-curve') and an artifact measure: the mean absolute brightness difference over
     the object from a 4x-supersampled render of the same scene and atlas (area-downsampled),
-    plus 1 - SSIM. The table goes to stdout, the JSON to --metrics.
-
-    \b
-    Examples:
-      hatchrender compare --atlas crosshatch --atlas stipple --atlas bricks --atlas pencil \\
-          --atlas comic --mode seed --mode array --out out/sheet.png --metrics out/metrics.json
+    plus 1 - SSIM. The table goes to stderr, the JSON to --metrics.
     """
     from hatchgen.io.atomic import atomic_write_bytes
     from renderer.cli.render import write_png
@@ -136,6 +149,9 @@ def compare(scene_file, atlases, modes, size, out, metrics):
     write_png(out_path, sheet)
     if metrics_path is not None:
         atomic_write_bytes(metrics_path, text.encode("utf-8"))
-    click.echo(format_table(entries))
+    click.echo(format_table(entries), err=True)
     print(f"hatchrender: wrote {out_path} ({sheet.shape[1]}x{sheet.shape[0]})"
           + (f" and {metrics_path}" if metrics_path else ""), file=sys.stderr)
+    click.echo(str(out_path))
+    if metrics_path is not None:
+        click.echo(str(metrics_path))

@@ -7,8 +7,10 @@ from pathlib import Path
 
 import click
 
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, NamedChoice, name_completer
 from hatchgen.errors import InputError
-from renderer.scene import MODES, SHADERS
+from renderer.cli.common import SCENE_HELP, scene_argument
+from renderer.scene import ATLAS_PRESETS, BUILTIN_MESHES, LIGHTING, MODES, SHADERS
 
 __all__ = ["render", "parse_size", "write_png", "scene_inputs"]
 
@@ -59,32 +61,43 @@ def scene_inputs(scene) -> list:
     return inputs
 
 
-@click.command("render")
-@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--mesh", help="teapot | sphere | torus | a mesh file path")
-@click.option("--shader", type=click.Choice(list(SHADERS)))
-@click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | an atlas .json")
-@click.option("--mode", type=click.Choice(list(MODES)))
-@click.option("--size", help="WxH, e.g. 1024x1024")
-@click.option("--samples", type=int, help="MSAA samples (0 = off)")
-@click.option("--lighting", type=click.Choice(["vertex", "fragment"]))
-@click.option("--theta", type=float, help="camera polar angle (rad)")
-@click.option("--phi", type=float, help="camera azimuth (rad)")
-@click.option("--r", "radius", type=float, help="camera distance")
-@click.option("--light-theta", type=float)
-@click.option("--light-phi", type=float)
-@click.option("--no-highlights", is_flag=True)
-@click.option("--no-silhouettes", is_flag=True)
-@click.option("--out", required=True, type=click.Path(dir_okay=False), help="output PNG")
+ATLAS_HELP = "A preset (" + ", ".join(ATLAS_PRESETS) + ") or an atlas .json."
+MESH_HELP = "A built-in mesh (" + ", ".join(BUILTIN_MESHES) + ") or a mesh file (OBJ, PLY, STL, GLB/glTF, OFF)."
+
+
+@click.command("render", cls=Command, epilog=f"""\b
+Examples:
+  hatchrender render --shader toon --size 512x512 --out out/toon.png
+  hatchrender render multi_atlas_teapot --size 512x512 --out out/multi.png
+  hatchrender render my_scene.toml --mode seed --out out/seed.png
+
+\b
+{SCENE_HELP} Without SCENE: the teapot in pen-and-ink array mode.
+Flags override the scene. Prints the PNG's path on stdout, notes on stderr.
+{EXIT_WRITTEN}""")
+@scene_argument
+@click.option("--mesh", show_default="the scene's", help=MESH_HELP, shell_complete=name_completer(lambda: BUILTIN_MESHES))
+@click.option("--shader", type=NamedChoice(SHADERS, what="a shader"), show_default="the scene's", help="Shading model.")
+@click.option("--atlas", show_default="the scene's", help=ATLAS_HELP,
+              shell_complete=name_completer(lambda: ATLAS_PRESETS))
+@click.option("--mode", type=NamedChoice(MODES, what="a pen-and-ink mode"), show_default="the scene's",
+              help="Pen-and-ink mode: seed (the seed's strip lookup), array (texture array, hatchgen's mips) or "
+                   "threshold (one threshold texture).")
+@click.option("--size", metavar="WxH", show_default="the scene's", help="Frame size, e.g. 1024x1024.")
+@click.option("--samples", type=int, show_default="the scene's", help="MSAA samples (0 = off).")
+@click.option("--lighting", type=NamedChoice(LIGHTING, what="a lighting mode"), show_default="the scene's",
+              help="Per-vertex (the seed's) or per-fragment lighting.")
+@click.option("--theta", type=float, show_default="the scene's", help="Camera polar angle (rad).")
+@click.option("--phi", type=float, show_default="the scene's", help="Camera azimuth (rad).")
+@click.option("--r", "radius", type=float, show_default="the scene's", help="Camera distance.")
+@click.option("--light-theta", type=float, show_default="the scene's", help="Light polar angle (rad).")
+@click.option("--light-phi", type=float, show_default="the scene's", help="Light azimuth (rad).")
+@click.option("--no-highlights", is_flag=True, help="Turn specular highlights off.")
+@click.option("--no-silhouettes", is_flag=True, help="Turn silhouettes/outlines off.")
+@click.option("--out", required=True, type=click.Path(dir_okay=False), help="Output file: a .png (its folder must exist).")
 def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta, phi, radius, light_theta,
            light_phi, no_highlights, no_silhouettes, out):
-    """Render SCENE_FILE (TOML; default: the teapot in pen-and-ink array mode) to --out.
-
-    \b
-    Examples:
-      hatchrender render --shader toon --size 512x512 --out out/toon.png
-      hatchrender render assets/scenes/teapot_penink.toml --mode seed --out out/seed.png
-    """
+    """Render SCENE (a .toml file or a shipped scene's name) to the PNG --out."""
     from renderer.scene import load_scene
 
     overrides = {}
@@ -122,3 +135,4 @@ def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta
     finally:
         renderer.release()
     print(f"hatchrender: wrote {out_path} ({image.shape[1]}x{image.shape[0]})", file=sys.stderr)
+    click.echo(str(out_path))

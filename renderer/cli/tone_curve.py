@@ -8,7 +8,13 @@ from pathlib import Path
 
 import click
 
+from hatchgen.cli.conventions import EXIT_MEASURED, Command, NamedChoice, name_completer
 from hatchgen.errors import InputError, MeasurementError
+from renderer.cli.common import SCENE_HELP, scene_argument
+from renderer.scene import ATLAS_PRESETS, MODES
+
+#: the modes this command measures (threshold mode has no 5-tile strip / supersampled reference here)
+PENINK_MODES = tuple(m for m in MODES if m != "threshold")
 
 __all__ = ["tone_curve", "plot_curve", "run_tone_curve"]
 
@@ -69,16 +75,28 @@ def run_tone_curve(scene, atlas, *, window="auto", renderer=None) -> dict:
     return stats
 
 
-@click.command("tone-curve")
-@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--atlas", help="crosshatch | stipple | bricks | pencil | comic | p | o | i | u | an atlas .json "
-                              "(default: the scene's)")
-@click.option("--mode", type=click.Choice(["seed", "array"]), help="pen-and-ink mode (default: the scene's)")
-@click.option("--size", help="WxH, each side 32..4096 (default: the scene's, 512x512 for the sphere)")
-@click.option("--window", default="auto", show_default=True,
-              help="brightness averaging box in pixels: an odd number, or 'auto' (about one stroke period)")
-@click.option("--out", required=True, type=click.Path(dir_okay=False), help="plot PNG")
-@click.option("--json", "as_json", is_flag=True, help="print the curve and its stats as JSON to stdout")
+@click.command("tone-curve", cls=Command, epilog=f"""\b
+Examples:
+  hatchrender tone-curve --atlas pencil --out out/pencil_curve.png
+  hatchrender tone-curve --atlas comic --size 256x256 --json --out out/c.png
+
+\b
+{SCENE_HELP}
+Prints the plot's path on stdout, the figures on stderr (--json: the curve and
+its figures as one JSON document on stdout instead).
+{EXIT_MEASURED}""")
+@scene_argument
+@click.option("--atlas", show_default="the scene's", shell_complete=name_completer(lambda: ATLAS_PRESETS),
+              help="A preset (" + ", ".join(ATLAS_PRESETS) + ") or an atlas .json.")
+@click.option("--mode", type=NamedChoice(PENINK_MODES, what="a tone-curve mode"),
+              show_default="the scene's", help="Pen-and-ink mode.")
+@click.option("--size", metavar="WxH", show_default="the scene's, 512x512 for the sphere",
+              help="Frame size, each side 32..4096.")
+@click.option("--window", default="auto",
+              help="Brightness averaging box in pixels: an odd number, or 'auto' (about one stroke period).")
+@click.option("--out", required=True, type=click.Path(dir_okay=False),
+              help="Output file: the plot, a .png (its folder must exist).")
+@click.option("--json", "as_json", is_flag=True, help="Print the curve and its figures as one JSON document.")
 def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
     """Measure how rendered brightness follows lighting; exit 3 when it is not monotone.
 
@@ -90,11 +108,6 @@ def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
     drop of the curve as lighting increases, brightness 0..1) and the tonal range.
 
     Not monotone (exit 3, after writing the plot) means Spearman < 0.95 or a reversal > 0.03.
-
-    \b
-    Examples:
-      hatchrender tone-curve --atlas pencil --out out/pencil_curve.png
-      hatchrender tone-curve --atlas comic --size 256x256 --json --out out/c.png
     """
     from hatchgen.io.atomic import atomic_write_bytes
     from renderer.cli.compare import check_out, input_files, load_atlases, parse_size_range
@@ -121,6 +134,8 @@ def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
     if as_json:
         data = curve_json({"atlas": name, "mode": scene.style.mode, "size": list(scene.output.size), **stats})
         click.echo(json.dumps(data, sort_keys=True, indent=2))
+    else:
+        click.echo(str(out_path))
     print(f"hatchrender: {name}: Spearman {stats['spearman']:.4f}, reversal {stats['reversal']:.4f}, "
           f"range {stats['tonal_range']:.3f}, window {stats['window']} px; wrote {out_path}", file=sys.stderr)
     if not stats["monotone"]:

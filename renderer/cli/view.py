@@ -5,7 +5,10 @@ from pathlib import Path
 
 import click
 
+from hatchgen.cli.conventions import EXIT_REPORTED, Command, name_completer, out_dir_callback
 from hatchgen.errors import InputError
+from renderer.cli.common import SCENE_HELP, scene_argument
+from renderer.scene import BUILTIN_MESHES
 
 __all__ = ["view", "window_size"]
 
@@ -32,25 +35,31 @@ def window_size(scene_size, requested=None) -> list:
     return [max(1, round(w * scale)), max(1, round(h * scale))]
 
 
-@click.command("view")
-@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--mesh", help="teapot | sphere | torus | a mesh file path")
-@click.option("--size", help="window size WxH (default: the scene's [output].size, at most 768 a side)")
-@click.option("--screenshot-dir", default=".", show_default=True, type=click.Path(file_okay=False),
-              help="where the s key writes hatchrender_<n>.png")
+@click.command("view", cls=Command, epilog=f"""\b
+Examples:
+  hatchrender view
+  hatchrender view teapot_toon --size 512x512
+  xvfb-run -s '-screen 0 1024x768x24 +extension GLX' hatchrender view --mesh sphere
+
+\b
+{SCENE_HELP}
+Each screenshot's path goes to stdout as it is written; the state to stderr.
+{EXIT_REPORTED}""")
+@scene_argument
+@click.option("--mesh", show_default="the scene's", shell_complete=name_completer(lambda: BUILTIN_MESHES),
+              help="A built-in mesh (" + ", ".join(BUILTIN_MESHES) + ") or a mesh file.")
+@click.option("--size", metavar="WxH", show_default="the scene's [output].size, at most 768 a side",
+              help="Window size.")
+@click.option("--screenshot-dir", default=".", type=click.Path(file_okay=False), callback=out_dir_callback,
+              help="Folder where the s key writes hatchrender_<n>.png.")
 def view(scene_file, mesh, size, screenshot_dir):
-    """Open SCENE_FILE (TOML; default: the teapot in pen-and-ink) in a window.
+    """Open SCENE (default: the teapot in pen-and-ink) in a window.
 
     \b
     Mouse: left drag orbits the camera, right drag moves r, middle drag orbits the light, wheel zooms.
     Keys: b basic, t toon, p pencil hatching, o generated hatching, i comic stipple, u bricks,
           w wireframe, f textured, m seed/array mode, l vertex/fragment lighting,
           s screenshot (path on stdout), h help, Esc quit.
-    \b
-    Examples:
-      hatchrender view
-      hatchrender view assets/scenes/teapot_toon.toml --size 512x512
-      xvfb-run -s '-screen 0 1024x768x24 +extension GLX' hatchrender view --mesh sphere
     """
     from hatchgen.io.atomic import check_writable_dir
     from renderer.scene import load_scene
