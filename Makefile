@@ -35,7 +35,7 @@ install-video: $(VENV)/.installed-video
 install-bench: $(VENV)/.installed-bench
 
 demo: sysdeps install-video
-	$(BIN)/python -m renderer.demo --out $(OUT)
+	$(BIN)/python -m renderer.cli.demo --out $(OUT)
 
 test: install-test
 	@OPTIONAL_DEBS="xvfb xdotool" sh .ci/sysdeps.sh

@@ -15,6 +15,8 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
+from hatchgen.version import __version__  # the one source of the version
+
 if TYPE_CHECKING:
     from hatchgen.atlas import Atlas
     from hatchgen.errors import InputError
@@ -25,8 +27,6 @@ if TYPE_CHECKING:
     from hatchgen.presets import load_atlas, load_ramp
     from hatchgen.ramps import make_ramp
     from hatchgen.tam import make_atlas
-
-__version__ = "0.1.0"
 
 _API = {
     "Atlas": "hatchgen.atlas",

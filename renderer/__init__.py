@@ -17,17 +17,17 @@ import importlib
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from renderer.context import create_context
-    from renderer.pipeline import Renderer, render
+    from renderer.gpu.context import create_context
+    from renderer.gpu.pipeline import Renderer, render
     from renderer.scene import Scene, effects, load_scene
 
 _API = {
     "Scene": "renderer.scene",
     "load_scene": "renderer.scene",
     "effects": "renderer.scene",
-    "create_context": "renderer.context",
-    "Renderer": "renderer.pipeline",
-    "render": "renderer.pipeline",
+    "create_context": "renderer.gpu.context",
+    "Renderer": "renderer.gpu.pipeline",
+    "render": "renderer.gpu.pipeline",
 }
 
 __all__ = ["Renderer", "Scene", "create_context", "effects", "load_scene", "render"]

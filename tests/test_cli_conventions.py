@@ -128,7 +128,7 @@ def test_every_enumerated_option_completes_its_choices(tool, name, param):
 
 def test_names_that_are_not_choices_complete_their_registries():
     from renderer.resources import scene_names
-    from renderer.scene import ATLAS_PRESETS, BUILTIN_MESHES
+    from renderer.scene.sections import ATLAS_PRESETS, BUILTIN_MESHES
 
     assert complete("hatchrender", ["render", "--atlas"], "") == list(ATLAS_PRESETS)
     assert complete("hatchrender", ["render", "--mesh"], "") == list(BUILTIN_MESHES)

@@ -41,7 +41,7 @@ _LEVEL = struct.Struct("<3Q")
 
 
 def _writer_string() -> str:
-    from hatchgen import __version__
+    from hatchgen.version import __version__
 
     return f"hatchgen {__version__}"
 

@@ -10,11 +10,9 @@ import click
 
 from hatchgen.cli.conventions import EXIT_MEASURED, Command, NamedChoice, name_completer
 from hatchgen.errors import InputError, MeasurementError
-from renderer.cli.common import SCENE_HELP, scene_argument
-from renderer.scene import ATLAS_PRESETS, MODES
-
-#: the modes this command measures (threshold mode has no 5-tile strip / supersampled reference here)
-PENINK_MODES = tuple(m for m in MODES if m != "threshold")
+from renderer.cli.helpers import SCENE_HELP, scene_argument
+from renderer.cli.helpers import PENINK_MEASURED_MODES
+from renderer.scene.sections import ATLAS_PRESETS
 
 __all__ = ["tone_curve", "plot_curve", "run_tone_curve"]
 
@@ -58,12 +56,12 @@ def plot_curve(stats: dict, *, title: str = "") -> bytes:
 
 
 def run_tone_curve(scene, atlas, *, window="auto", renderer=None) -> dict:
-    """Render ``scene`` with ``atlas`` and return the tone-curve stats (see :mod:`renderer.tonecurve`)."""
-    from renderer.compare import measure_tone
+    """Render ``scene`` with ``atlas`` and return the tone-curve stats (see :mod:`renderer.measure.tonecurve`)."""
+    from renderer.measure.compare import measure_tone
 
     own = renderer is None
     if own:
-        from renderer.pipeline import Renderer
+        from renderer.gpu.pipeline import Renderer
 
         renderer = Renderer()
     try:
@@ -88,7 +86,7 @@ its figures as one JSON document on stdout instead).
 @scene_argument
 @click.option("--atlas", show_default="the scene's", shell_complete=name_completer(lambda: ATLAS_PRESETS),
               help="A preset (" + ", ".join(ATLAS_PRESETS) + ") or an atlas .json.")
-@click.option("--mode", type=NamedChoice(PENINK_MODES, what="a tone-curve mode"),
+@click.option("--mode", type=NamedChoice(PENINK_MEASURED_MODES, what="a tone-curve mode"),
               show_default="the scene's", help="Pen-and-ink mode.")
 @click.option("--size", metavar="WxH", show_default="the scene's, 512x512 for the sphere",
               help="Frame size, each side 32..4096.")
@@ -110,9 +108,9 @@ def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
     Not monotone (exit 3, after writing the plot) means Spearman < 0.95 or a reversal > 0.03.
     """
     from hatchgen.io.atomic import atomic_write_bytes
-    from renderer.cli.compare import check_out, input_files, load_atlases, parse_size_range
-    from renderer.compare import atlas_label, tone_scene
-    from renderer.tonecurve import curve_json
+    from renderer.cli.helpers import check_out, input_files, load_atlases, parse_size_range
+    from renderer.measure.compare import atlas_label, tone_scene
+    from renderer.measure.tonecurve import curve_json
 
     out_path = check_out(out, what="--out", suffix=".png", inputs=input_files(scene_file, [atlas] if atlas else []))
     if window != "auto":

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from hatchgen.cli.conventions import EXIT_WRITTEN, Command
-from renderer.cli.common import scene_argument
+from renderer.cli.helpers import scene_argument
 
 __all__ = ["turntable", "write_animation"]
 
@@ -53,10 +53,10 @@ def turntable(scene_file, frames, degrees, size, fps, window, out, as_json):
 
     from hatchgen.io.atomic import check_output_file
     from renderer.animation import SUFFIXES, check_video_support, open_animation
-    from renderer.cli.render import parse_size, scene_inputs
-    from renderer.pipeline import Renderer
+    from renderer.cli.helpers import parse_size, scene_inputs
+    from renderer.gpu.pipeline import Renderer
+    from renderer.measure.turntable import FlickerMeter, iter_turntable
     from renderer.scene import load_scene
-    from renderer.turntable import FlickerMeter, iter_turntable
 
     out_path = check_output_file(out, what="--out", suffixes=SUFFIXES, inputs=[scene_file] if scene_file else [])
     check_video_support(out_path)
