@@ -180,8 +180,9 @@ def test_compare_cli_sheet_and_metrics_deterministic(tmp_path, atlas_files, caps
     args = ["compare", "--atlas", str(good), "--atlas", str(bad), "--mode", "array", "--size", "48x48"]
     sheet, metrics = tmp_path / "s.png", tmp_path / "m.json"
     assert run([*args, "--out", str(sheet), "--metrics", str(metrics)]) == 0
-    table = capsys.readouterr().out
-    assert "good" in table and "bad" in table
+    captured = capsys.readouterr()  # stdout: the paths written; the table is for people, on stderr
+    assert captured.out.splitlines() == [str(sheet), str(metrics)]
+    assert "good" in captured.err and "bad" in captured.err
     data = json.loads(metrics.read_text())
     assert [e["atlas"] for e in data["entries"]] == ["good", "bad"] and data["size"] == [48, 48]
     assert data["entries"][0]["tone"]["monotone"] and not data["entries"][1]["tone"]["monotone"]
