@@ -140,7 +140,8 @@ def venvs(built):
         artifact = built[name]
         venv = built["tmp"] / f"venv-{name}"
         run([sys.executable, "-m", "venv", venv])
-        pip = [venv / "bin" / "python", "-m", "pip", "install", "-q"]
+        pip = [venv / "bin" / "python", "-m", "pip", "install"]
+        run([*pip, "-U", "pip"])                       # the bundled pip predates License-Expression in pip show
         run([*pip, *requirements(artifact, extras=extras)])
         before = site_listing(venv)
         target = f"{artifact}[{','.join(extras)}]" if extras else str(artifact)

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import click
 
-from hatchgen.cli.conventions import EXIT_WRITTEN, Command, out_dir_callback
+from hatchgen.atlas import STYLES
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, name_completer, out_dir_callback
 
 
 @click.command(
@@ -25,7 +26,7 @@ Definitions of error and time: python -m pydoc hatchgen.bench
 @click.option("--quick", is_flag=True, help="Sizes 128, 256, 512 and 2 repeats (full: 128..2048, 3 repeats).")
 @click.option("--out", "out_dir", callback=out_dir_callback, default="bench/results", type=click.Path(),
               help="Output folder (created if needed); the result files go inside it.")
-@click.option("--styles", default="crosshatch,stipple,bricks", show_default=True,
+@click.option("--styles", default="crosshatch,stipple,bricks", shell_complete=name_completer(lambda: STYLES),
               help="Comma-separated styles to sweep.")
 @click.option("--repeats", type=int, default=None, show_default="3, or 2 with --quick",
               help="Timed repeats per configuration (median reported).")
@@ -37,7 +38,6 @@ def bench(quick, out_dir, styles, repeats, seed):
     import sys
     from pathlib import Path
 
-    from hatchgen.atlas import STYLES
     from hatchgen.bench import FULL_SIZES, QUICK_SIZES, run_atlas_sweep, write_atlas_results
     from hatchgen.benchkit import machine_info
     from hatchgen.errors import InputError

@@ -52,7 +52,7 @@ metrics table goes to stderr.
 @click.option("--metrics", type=click.Path(dir_okay=False), show_default="not written",
               help="Output file: the metrics, a .json (its folder must exist).")
 def compare(scene_file, atlases, modes, size, out, metrics):
-    """Render SCENE_FILE (default: the teapot, assets/scenes/teapot_penink.toml at 512x512) with every
+    """Render SCENE (default: the shipped scene teapot_penink at 512x512) with every
     --atlas (and --mode) into one contact sheet.
 
     Per frame: the atlas's tone metrics (monotonicity margin, mip drift, nesting loss, seam ratio),

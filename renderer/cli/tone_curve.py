@@ -98,7 +98,7 @@ its figures as one JSON document on stdout instead).
 def tone_curve(scene_file, atlas, mode, size, window, out, as_json):
     """Measure how rendered brightness follows lighting; exit 3 when it is not monotone.
 
-    Renders SCENE_FILE (default: assets/scenes/sphere_tone.toml, a lit sphere with no highlights, no
+    Renders SCENE (default: the shipped scene sphere_tone, a lit sphere with no highlights, no
     silhouettes, white background), takes each pixel's lighting from the G-buffer and the rendered
     brightness averaged over a box of about one stroke period ('auto': the atlas's dominant stroke
     wavelength over the projected texel density, odd, 9..H/16 px), bins it by lighting (32 bins,
