@@ -54,10 +54,9 @@ results = []
 for tool, argv, needs_video in jobs:
     if needs_video and not video:
         continue
-    argv = [a.replace("{PENCIL}", pencil) for a in argv]
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = mains[tool](argv)
+        rc = mains[tool]([a.replace("{PENCIL}", pencil) for a in argv])
     results.append({"job": [tool, *argv], "rc": rc, "stdout": out.getvalue(), "stderr": err.getvalue()})
 print(json.dumps({"results": results, "files": [hatchgen.__file__, renderer.__file__],
                   "versions": {d: md.version(d) for d in byte_deps}}))
