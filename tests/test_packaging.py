@@ -234,7 +234,7 @@ def test_installed_tools_run_from_anywhere_and_match_the_editable_install(built,
     by_job = {tuple(r["job"]): r for r in editable["results"]}
     for r in installed["results"]:
         assert r["rc"] == 0 or r["job"][1] == "tone-curve" and r["rc"] == 3, r
-        if "turn.mp4" in r["job"]:
+        if "r/turn.mp4" in r["job"]:
             continue
         twin = by_job[tuple(r["job"])]
         assert (r["rc"], r["stdout"]) == (twin["rc"], twin["stdout"]), r["job"]
