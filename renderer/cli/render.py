@@ -9,7 +9,7 @@ import click
 from hatchgen.cli.conventions import EXIT_WRITTEN, Command, NamedChoice, name_completer
 from hatchgen.errors import InputError
 from renderer.cli.helpers import SCENE_HELP, parse_size, scene_argument, scene_inputs, write_png
-from renderer.scene.sections import ATLAS_PRESETS, BUILTIN_MESHES, LIGHTING, MODES, SHADERS
+from renderer.scene.sections import AA_METHODS, ATLAS_PRESETS, BUILTIN_MESHES, LIGHTING, MODES, SHADERS
 
 __all__ = ["render"]
 
@@ -38,6 +38,8 @@ Flags override the scene. Prints the PNG's path on stdout, notes on stderr.
                    "threshold (one threshold texture).")
 @click.option("--size", metavar="WxH", show_default="the scene's", help="Frame size, e.g. 1024x1024.")
 @click.option("--samples", type=int, show_default="the scene's", help="MSAA samples (0 = off).")
+@click.option("--aa", type=NamedChoice(AA_METHODS, what="an anti-aliasing method"), show_default="the scene's",
+              help="Anti-aliasing (auto: edge for penink and toon).")
 @click.option("--lighting", type=NamedChoice(LIGHTING, what="a lighting mode"), show_default="the scene's",
               help="Per-vertex (the seed's) or per-fragment lighting.")
 @click.option("--theta", type=float, show_default="the scene's", help="Camera polar angle (rad).")
@@ -48,14 +50,15 @@ Flags override the scene. Prints the PNG's path on stdout, notes on stderr.
 @click.option("--no-highlights", is_flag=True, help="Turn specular highlights off.")
 @click.option("--no-silhouettes", is_flag=True, help="Turn silhouettes/outlines off.")
 @click.option("--out", required=True, type=click.Path(dir_okay=False), help="Output file: a .png (its folder must exist).")
-def render(scene_file, mesh, shader, atlas, mode, size, samples, lighting, theta, phi, radius, light_theta,
+def render(scene_file, mesh, shader, atlas, mode, size, samples, aa, lighting, theta, phi, radius, light_theta,
            light_phi, no_highlights, no_silhouettes, out):
     """Render SCENE (a .toml file or a shipped scene's name) to the PNG --out."""
     from renderer.scene import load_scene
 
     overrides = {}
     for key, value in (("mesh.source", mesh), ("style.shader", shader), ("style.atlas", atlas),
-                       ("style.mode", mode), ("output.samples", samples), ("style.lighting", lighting),
+                       ("style.mode", mode), ("output.samples", samples), ("output.aa", aa),
+                       ("style.lighting", lighting),
                        ("camera.theta", theta), ("camera.phi", phi), ("camera.r", radius),
                        ("light.theta", light_theta), ("light.phi", light_phi)):
         if value is not None:
