@@ -67,9 +67,10 @@ def run_time(side: int, repeat: int) -> dict:
     from hatchgen.handdrawn import import_tones
     from hatchgen.handdrawn.degrade import simulate_set
     from hatchgen.handdrawn.scan_checks import source_sets
+    from hatchgen.names import PRESET
     from hatchgen.handdrawn.seams import resample_periodic
 
-    tiles = [resample_periodic(t, side) for t in source_sets(256)["pencil"]]
+    tiles = [resample_periodic(t, side) for t in source_sets(256)[PRESET.pencil]]
     case = dict(HARDEST, frame=side // 10, lid=side // 25)
     scans = simulate_set(tiles, case)
     on, off = [], []

@@ -4,8 +4,9 @@ from __future__ import annotations
 import click
 
 from hatchgen.cli.conventions import EXIT_WRITTEN, Command, NamedChoice, closest, out_dir_callback
-from hatchgen.atlas import MIP_MODES, STYLES
+from hatchgen.atlas import MIP_MODES
 from hatchgen.errors import InputError
+from hatchgen.names import STYLES
 
 SIZE_RANGE = (32, 4096)
 TONES_RANGE = (2, 16)
@@ -68,8 +69,8 @@ DIR/NAME.ktx2 (NAME defaults to the style); prints the JSON path on stdout
 (it names every other file of the atlas), the summary on stderr.
 {EXIT_WRITTEN}""",
 )
-@click.option("--style", default="crosshatch", type=NamedChoice(STYLES, what="a style"),
-              help="Stroke style: crosshatch, stipple or bricks.")
+@click.option("--style", default=STYLES[0], type=NamedChoice(STYLES, what="a style"),
+              help="Stroke style: " + ", ".join(STYLES) + ".")
 @click.option("--size", default=256, show_default=True, type=int, help="Tile side, a power of two 32..4096.")
 @click.option("--tones", default=5, show_default=True, type=int, help="Number of tones, 2..16 (tone 0 = paper).")
 @click.option("--targets", default=None, metavar="D0,D1,...",
@@ -91,8 +92,8 @@ def atlas(style, size, tones, targets, mips, seed, supersample, name, out_dir):
     t0 = time.perf_counter()
     validate_atlas_args(style, size, tones, mips, seed, supersample)
     target_values = parse_targets(targets, tones)
-    name = check_name(style if name is None else name)
-    precheck_out_dir(out_dir)
+    name = check_name(style if name is None else name, what="--name")
+    precheck_out_dir(out_dir, what="--out")
     from hatchgen.tam import make_atlas
 
     result = make_atlas(style, size=size, tones=tones, targets=target_values, mips=mips, seed=seed,

@@ -43,8 +43,8 @@ EXIT_MEASURED = ("Exit codes: 0 written and within bounds, 2 bad input (one line
 EXIT_REPORTED = "Exit codes: 0 success, 2 bad input (one line on stderr)."
 
 #: suffixes that make a name plainly a file, refused where a folder is expected
-FILE_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".mp4", ".json", ".ktx2", ".csv", ".md", ".txt", ".toml",
-                 ".obj", ".ply", ".stl", ".glb", ".gltf", ".off", ".svg", ".pdf", ".webp", ".tif", ".tiff", ".bmp")
+FILE_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".mp4", ".json", ".ktx2", ".csv", ".md", ".txt", ".toml", ".svg",
+                 ".pdf", ".webp", ".tif", ".tiff", ".bmp")
 
 
 def closest(value, allowed) -> str:

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hatchgen.names import HANDDRAWN_PRESETS, PRESET
+
 __all__ = ["compare_imports", "source_sets", "LIMITS"]
 
 #: the bounds of issue 17
@@ -30,11 +32,11 @@ def source_sets(side: int = 256) -> dict:
     from .load import load_sources
 
     out = {}
-    for name in ("pencil", "comic"):
+    for name in HANDDRAWN_PRESETS:
         images, _, _ = load_sources([handdrawn_dir() / "sources" / name])
         out[name] = images
-    atlas = make_atlas("crosshatch", size=side, tones=6, mips="none", seed=3)
-    out["crosshatch"] = [t.astype(np.float64) / 255.0 for t in atlas.levels[0]]
+    atlas = make_atlas(PRESET.crosshatch, size=side, tones=6, mips="none", seed=3)
+    out[PRESET.crosshatch] = [t.astype(np.float64) / 255.0 for t in atlas.levels[0]]
     return out
 
 

@@ -69,15 +69,13 @@ def turntable(scene_file, frames, degrees, size, fps, window, out, as_json):
 
         bar = tqdm(total=frames, desc="turntable", unit="frame", file=sys.stderr)
     meter = FlickerMeter(frames, window=window)
-    renderer = Renderer()
     try:
-        with open_animation(out_path, fps=fps) as add:
+        with Renderer() as renderer, open_animation(out_path, fps=fps) as add:
             for image in iter_turntable(renderer, scene, frames=frames, degrees=degrees,
                                         progress=bar.update if bar is not None else None):
                 add(image)
                 meter.add(image)
     finally:
-        renderer.release()
         if bar is not None:
             bar.close()
     value = meter.value
