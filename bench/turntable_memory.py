@@ -14,6 +14,7 @@ Run (writes bench/results/turntable_memory_<date>.md)::
 
     .venv/bin/python bench/turntable_memory.py                       # 36 and 720 frames at 512², both modes
     .venv/bin/python bench/turntable_memory.py --frames 36 360 --no-list --no-write
+    .venv/bin/python bench/turntable_memory.py --list-max 36          # the 2 GB list run of 720 frames left out
 """
 from __future__ import annotations
 
@@ -74,6 +75,7 @@ def main(argv=None) -> int:
     parser.add_argument("--frames", type=int, nargs="+", default=[36, 720])
     parser.add_argument("--size", type=int, default=512)
     parser.add_argument("--no-list", action="store_true", help="skip the before-issue-12 list mode")
+    parser.add_argument("--list-max", type=int, default=100000, help="list mode only up to this many frames")
     parser.add_argument("--no-write", action="store_true")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
@@ -90,7 +92,7 @@ def main(argv=None) -> int:
             rows.append({"mode": "stream (now)", "frames": frames, "rss": rss, "s": sec, "flicker": doc["flicker"],
                          "bytes": out.stat().st_size})
             print(f"stream {frames}: {rss:.1f} MiB, {sec:.1f} s, flicker {doc['flicker']!r}", file=sys.stderr)
-            if not args.no_list:
+            if not args.no_list and frames <= args.list_max:
                 out = Path(tmp) / f"list{frames}.gif"
                 text, rss, sec = run_measured([sys.executable, "-c", LIST_WORKER, str(frames), str(args.size), str(out)])
                 rows.append({"mode": "list (before)", "frames": frames, "rss": rss, "s": sec,
