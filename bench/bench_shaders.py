@@ -39,6 +39,11 @@ CONFIGS = [
     ("penink array outline hull (no creases)", SHADER.penink, {"highlights": False, "outline": "hull", "crease_angle": 180.0}),
     (SHADER.gooch, SHADER.gooch, {}),
     ("penink array direction surface", SHADER.penink, {"highlights": False, "direction": "surface"}),
+    # issue 16: the atlas mapping (default: object space, one fetch) and the surface field
+    ("penink mapping uv (the old default; the box projection is uv too) highlights", SHADER.penink, {"mapping": "uv"}),
+    ("penink mapping uv", SHADER.penink, {"mapping": "uv", "highlights": False}),
+    ("penink mapping object + direction surface highlights", SHADER.penink, {"direction": "surface"}),
+    ("penink mapping uv + direction surface", SHADER.penink, {"mapping": "uv", "direction": "surface", "highlights": False}),
     ("penink array direction screen", SHADER.penink, {"highlights": False, "direction": "screen"}),
     ("penink array paper grain", SHADER.penink, {"highlights": False, "paper_texture": "grain"}),
     ("penink multi-atlas parts", SHADER.penink, {"highlights": False},

@@ -79,7 +79,7 @@ def flat_tone_atlas(values, *, size=16):
 
 
 def scene(**changes):
-    return make_scene("basic-sphere", **changes)
+    return make_scene("basic-sphere", **{"style.mapping": "uv", **changes})   # the hard cases are about the mesh's uv
 
 
 class Checked:

@@ -134,7 +134,7 @@ class Renderer:
         """
         entries = [e for buffers in self._mesh_buffers.values() for e in buffers.values()]
         fbos = {id(f) for v in self._framebuffers.values() for f in (v if isinstance(v, tuple) else (v,))}
-        out = {"programs": len(self._programs), "buffers": 2 * len(entries),
+        out = {"programs": len(self._programs), "buffers": sum(1 + (ibo is not None) for _, ibo, *_ in entries),
                "vertex_arrays": sum(len(vaos) for *_, vaos in entries),
                "textures": self._textures.texture_count(), "framebuffers": len(fbos)}
         for extra in (self._passes, self._edge_resolve):
@@ -150,7 +150,8 @@ class Renderer:
             for vao in vaos.values():
                 vao.release()
             vbo.release()
-            ibo.release()
+            if ibo is not None:   # the direction field has a vertex buffer only
+                ibo.release()
         for extra in (self._passes, self._edge_resolve):
             if extra is not None:
                 extra.forget(mesh)
@@ -218,7 +219,17 @@ class Renderer:
                 ibo.write(np.ascontiguousarray(mesh.faces[order].reshape(-1), np.uint32).tobytes())
             buffers[layout] = (vbo, ibo, count, PerObject())
         vbo, ibo, count, vaos = buffers[layout]
-        return vaos.get(program, lambda: gp.build_vao(self.ctx, program, vbo, ibo)), count
+        field = self._field_buffer(mesh) if gp.uses_field(program) else None
+        return vaos.get(program, lambda: gp.build_vao(self.ctx, program, vbo, ibo, field)), count
+
+    def _field_buffer(self, mesh):
+        """The mesh's direction field (``T T^T`` per vertex) as a vertex buffer, computed once per mesh (disk-cached)."""
+        buffers = self._mesh_buffers.get(mesh, dict)
+        if "field" not in buffers:
+            from renderer.meshes.directions import direction_field, field_tensor
+
+            buffers["field"] = (gp.field_buffer(self.ctx, field_tensor(direction_field(mesh))), None, 0, PerObject())
+        return buffers["field"][0]
 
     def _scene_textures(self, scene: Scene, atlas=None) -> SceneTextures:
         """The textures ``scene`` samples, made on first use (``atlas``, when given, replaces its own)."""
@@ -367,7 +378,8 @@ class Renderer:
                 for vao in vaos.values():
                     vao.release()
                 vbo.release()
-                ibo.release()
+                if ibo is not None:
+                    ibo.release()
         for prog in self._programs.values():
             prog.release()
         self._textures.release()

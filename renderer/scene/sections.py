@@ -25,7 +25,7 @@ from renderer.meshes.formats import BUILTIN_MESHES, MESH
 from renderer.scene.schema import key, keys_of
 from renderer.scene.shaders import REGISTRY, SHADER, SHADER_NAMES
 
-__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
+__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "MAPPINGS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
            "LIGHTING", "FILTERS", "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection",
            "MaterialSection", "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection",
            "OutputSection", "SECTIONS", "MATERIAL_KEYS", "PARSE_ORDER", "AA_METHODS", "AA_EDGE_SHADERS", "NORMAL_SOURCES"]
@@ -34,7 +34,8 @@ SHADERS = SHADER_NAMES                              # declared in renderer.scene
 ATLAS_PRESETS = PRESET_NAMES                        # declared in hatchgen.names
 MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
-DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: mesh uv, surface field, fixed on screen
+DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: the mapping's axes, the mesh's field, the page
+MAPPINGS = ("object", "uv")                         # atlas coordinates: object-space projections, the mesh's uv
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
 NORMAL_SOURCES = ("file", "computed")             # [mesh].normals: the file's where it has them / always computed
@@ -117,8 +118,12 @@ class StyleSection:
     silhouettes: bool = key("boolean", True, "outlines at all (false: outline none)")
     blend: bool = key("boolean", True, "array mode: blend the two tones next to the lighting")
     filter: str = key("choice", "trilinear", "atlas minification filter", choices=FILTERS)
-    uv_scale: tuple = key("uv", (1.0, 1.0), "atlas repeats per uv unit: a number or [u, v]", lo=1e-6, hi=1e6,
-                          first=True)
+    mapping: str = key("choice", "object", "atlas coordinates: object (projected along the object axis the normal "
+                       "faces most, at stroke_density) or uv (the mesh's uv x uv_scale)", choices=MAPPINGS)
+    stroke_density: float = key("number", 2.0, "mapping object: atlas tiles per unit length (the mesh fits a unit "
+                                "sphere)", lo=1e-3, hi=1e4)
+    uv_scale: tuple = key("uv", (1.0, 1.0), "mapping uv: atlas repeats per uv unit: a number or [u, v]", lo=1e-6,
+                          hi=1e6, first=True)
     ink: tuple = key("vector", (0.0, 0.0, 0.0), "ink colour", **_UNIT)
     paper: tuple = key("vector", (1.0, 1.0, 1.0), "paper colour", **_UNIT)
     tones: int = key("integer", 5, "tones of a generated atlas", lo=2, hi=16)
@@ -137,7 +142,7 @@ class StyleSection:
                                lo_open=True, frame=True)
     crease_angle: float = key("number", 60.0, "screen and hull outlines: normal discontinuities above this many "
                               "degrees are creases", lo=0.0, hi=180.0, frame=True)
-    direction: str = key("choice", "uv", "pen-and-ink stroke direction: mesh uv, surface field, or fixed on screen",
+    direction: str = key("choice", "uv", "pen-and-ink stroke direction: the mapping's own axes, the mesh's curvature field, or fixed on screen",
                          choices=DIRECTIONS)
     threshold_softness: float = key("number", 1.0, "threshold mode: anti-aliasing width in pixels", lo=0.0, hi=16.0,
                                     lo_open=True)
