@@ -5,8 +5,9 @@ import sys
 
 import click
 
-from hatchgen.cli import nonempty_path
+from hatchgen.cli.conventions import EXIT_WRITTEN, Command, NamedChoice, name_completer, out_dir_callback
 from hatchgen.errors import InputError
+from hatchgen.export import ENGINES
 
 __all__ = ["export", "parse_bands"]
 
@@ -25,28 +26,35 @@ def parse_bands(text: str) -> tuple:
     return tuple(int(p) for p in parts)
 
 
+def _atlas_names() -> tuple:
+    from hatchgen.presets import ALLOWED
+
+    return ALLOWED
+
+
 @click.command(
     "export",
-    context_settings={"help_option_names": ["-h", "--help"]},
-    epilog="""\b
+    cls=Command,
+    epilog=f"""\b
 Examples:
   hatchgen export crosshatch --engine three --out out/three      # then: cd out/three && npm install
   hatchgen export pencil --engine blender --out out/blender      # blender --python out/blender/pencil_material.py
   hatchgen export out/atlases/stipple.json --engine three --bands 2,4 --out out/three
 
 \b
-Exit codes: 0 written, 2 bad input (one line on stderr, nothing written).""",
+Prints the path of each file written on stdout, one per line; the summary on stderr.
+{EXIT_WRITTEN}""",
 )
-@click.argument("atlas_spec", metavar="ATLAS")
-@click.option("--engine", required=True, type=click.Choice(["three", "blender"]), help="Target engine.")
-@click.option("--out", "out_dir", required=True, type=click.Path(), callback=nonempty_path,
-              help="Output directory (created if needed).")
-@click.option("--size", default=512, show_default=True, type=int,
+@click.argument("atlas_spec", metavar="ATLAS", shell_complete=name_completer(_atlas_names))
+@click.option("--engine", required=True, type=NamedChoice(ENGINES, what="an engine"), help="Target engine.")
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False), callback=out_dir_callback,
+              help="Output folder (created if needed); the exported files go inside it.")
+@click.option("--size", default=512, type=int,
               help="Tile side of a generated preset (power of two 32..4096; ignored for hand-drawn sets and JSON).")
-@click.option("--tones", default=5, show_default=True, type=int, help="Tones of a generated preset, 2..16.")
-@click.option("--seed", default=0, show_default=True, type=int, help="Seed of a generated preset.")
-@click.option("--bands", default="2,3,4,5", show_default=True, help="three: toon diffuse ramps to write (band counts).")
-@click.option("--name", default=None, help="File stem (default: the atlas's name).")
+@click.option("--tones", default=5, type=int, help="Tones of a generated preset, 2..16.")
+@click.option("--seed", default=0, type=int, help="Seed of a generated preset.")
+@click.option("--bands", default="2,3,4,5", help="three: toon diffuse ramps to write (band counts).")
+@click.option("--name", default=None, show_default="the atlas's name", help="File stem of the outputs.")
 def export(atlas_spec, engine, out_dir, size, tones, seed, bands, name):
     """Export ATLAS (a preset name or an atlas .json) for ENGINE into --out.
 

@@ -11,7 +11,37 @@ from pathlib import Path
 from hatchgen.errors import InputError
 
 __all__ = ["parse_size", "parse_size_range", "write_png", "scene_inputs", "check_out", "input_files",
-           "load_atlases"]
+           "load_atlases", "scene_argument", "shipped_scene_names", "SCENE_HELP", "PENINK_MEASURED_MODES"]
+
+SCENE_HELP = """SCENE is a .toml scene file or the name of a shipped scene (`hatchrender scenes`
+lists them)."""
+
+
+def _penink_measured_modes() -> tuple:
+    from renderer.scene.sections import MODES
+
+    return tuple(m for m in MODES if m != "threshold")
+
+
+#: the modes compare and tone-curve measure (threshold mode has no 5-tile strip / supersampled reference there)
+PENINK_MEASURED_MODES = _penink_measured_modes()
+
+
+def shipped_scene_names() -> list:
+    """Names of the shipped scenes (:func:`renderer.resources.scene_names`)."""
+    from renderer.resources import scene_names
+
+    return scene_names()
+
+
+def scene_argument(func):
+    """The optional ``[SCENE]`` argument of a command; completion offers the shipped scenes' names and files."""
+    import click
+
+    from hatchgen.cli.conventions import name_completer
+
+    return click.argument("scene_file", required=False, metavar="[SCENE]", type=click.Path(dir_okay=False),
+                          shell_complete=name_completer(shipped_scene_names))(func)
 
 
 def parse_size(text: str, lo: int = 1, hi: int = 8192, *, what: str = "--size") -> list:

@@ -5,6 +5,8 @@ import json
 
 import click
 
+from hatchgen.cli.conventions import EXIT_REPORTED, Command
+
 __all__ = ["schema", "schema_text"]
 
 
@@ -17,15 +19,17 @@ def schema_text() -> str:
 
 @click.command(
     "schema",
-    context_settings={"help_option_names": ["-h", "--help"]},
-    epilog="""\b
+    cls=Command,
+    epilog=f"""\b
 Examples:
   hatchrender schema > scene.schema.json        # for Taplo / VS Code "Even Better TOML"
   hatchrender schema --markdown                 # the README's table of scene keys
 
 \b
 Every key's type, default, range and help come from the declared schema
-(renderer/scene/sections.py); assets/scene.schema.json is a committed copy.""",
+(renderer/scene/sections.py); assets/scene.schema.json is a committed copy.
+Writes no file: the schema (or table) goes to stdout.
+{EXIT_REPORTED}""",
 )
 @click.option("--markdown", is_flag=True, help="Print the table of scene keys (Markdown) instead.")
 def schema(markdown):

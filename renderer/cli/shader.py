@@ -3,7 +3,9 @@ from __future__ import annotations
 
 import click
 
+from hatchgen.cli.conventions import EXIT_REPORTED, Command, NamedChoice
 from hatchgen.errors import InputError
+from renderer.cli.helpers import SCENE_HELP, scene_argument
 
 __all__ = ["shader", "scene_stage_source"]
 
@@ -46,22 +48,25 @@ def scene_stage_source(scene, stage: str, *, part: str | None = None) -> str:
     return vertex_source if stage == "vertex" else fragment_source
 
 
-@click.command("shader")
-@click.argument("scene_file", required=False, type=click.Path(dir_okay=False))
-@click.option("--stage", type=click.Choice(list(STAGE_NAMES)), default="fragment", show_default=True,
-              help="which stage to print")
-@click.option("--part", help="a mesh part of the scene ([parts.<name>]); default: the scene's own program")
+@click.command("shader", cls=Command, epilog=f"""\b
+Examples:
+  hatchrender shader sphere_tone --stage fragment
+  hatchrender shader teapot_penink --stage vertex > mesh.vert
+
+\b
+{SCENE_HELP}
+Writes no file: the GLSL source goes to stdout.
+{EXIT_REPORTED}""")
+@scene_argument
+@click.option("--stage", type=NamedChoice(STAGE_NAMES, what="a shader stage"), default="fragment",
+              help="Which stage to print.")
+@click.option("--part", show_default="the scene's own program", help="A mesh part of the scene ([parts.<name>]).")
 def shader(scene_file, stage, part):
-    """Print the composed GLSL of SCENE_FILE's program (default scene: the pen-and-ink teapot).
+    """Print the composed GLSL of SCENE's program (default scene: the pen-and-ink teapot).
 
     Only the effects the scene calls for are in the source (one #define per effect, the chunks
     already included); the `// files:` line maps #line file numbers to shaders/ files. For porting
     the shading to another engine; the outline and paper passes are separate programs, not printed.
-
-    \b
-    Examples:
-      hatchrender shader assets/scenes/sphere_tone.toml --stage fragment
-      hatchrender shader teapot_penink --stage vertex > mesh.vert
     """
     from renderer.scene import load_scene
 
