@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_shaders import cpu_name  # noqa: E402
+from hatchgen.benchkit import cpu_name  # noqa: E402
 
 MAPPINGS = {"object (default)": {}, "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
 

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_shaders import cpu_name  # noqa: E402
+from hatchgen.benchkit import cpu_name  # noqa: E402
 
 
 def time_mesh(mesh, repeats: int) -> dict:

@@ -22,20 +22,11 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
+
+from hatchgen.benchkit import cpu_name
 
 HARDEST = {"skew": -3.0, "falloff": 0.25, "direction": 30.0, "paper": 0.75, "noise": 0.03, "quality": 70,
            "frame": 24, "lid": 10, "seed": 99}
-
-
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def run_suite(cases: int, side: int = 256) -> dict:
@@ -95,7 +86,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     result = run_suite(args.cases) if args.what == "suite" else run_time(args.side, args.repeat)
     stamp = datetime.datetime.now(datetime.timezone.utc)
-    result = {"date": stamp.strftime("%Y-%m-%d %H:%M UTC"), "cpu": _cpu(), "python": platform.python_version(),
+    result = {"date": stamp.strftime("%Y-%m-%d %H:%M UTC"), "cpu": cpu_name(), "python": platform.python_version(),
               "command": "bench/bench_scans.py " + " ".join(argv if argv is not None else sys.argv[1:]),
               **result}
     out = Path(args.out) / f"scans_{args.what}_{stamp.strftime('%Y%m%d')}.json"

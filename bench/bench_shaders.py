@@ -14,10 +14,10 @@ import argparse
 import csv
 import datetime as dt
 import io
-import platform
 import sys
 from pathlib import Path
 
+from hatchgen.benchkit import cpu_name
 from hatchgen.names import PRESET
 from renderer.scene.shaders import SHADER
 
@@ -49,16 +49,6 @@ CONFIGS = [
     ("penink multi-atlas parts", SHADER.penink, {"highlights": False},
      {"parts": {"lid": {"atlas": PRESET.stipple}, "spout": {"atlas": PRESET.bricks}, "handle": {"atlas": PRESET.bricks}}}),
 ]
-
-
-def cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def main(argv=None) -> int:
