@@ -57,7 +57,8 @@ def test_a_degraded_scan_imports_like_the_clean_set(sets, clean_imports, name, c
 
 def test_without_clean_up_the_same_scan_keeps_its_falloff_and_skew(sets, clean_imports):
     scans = simulate_set(sets["pencil"], dict(HARDEST, frame=0, lid=0))
-    atlas, report = import_tones(scans, tones=5, size=256, flat_field=False, deskew=False, crop_border=False)
+    atlas, report = import_tones(scans, tones=5, size=256, flat_field=False, deskew=False, crop_border=False,
+                                 level=False)
     raw = compare_imports(atlas, report, clean_imports["pencil"][0])
     fixed = compare_imports(*import_tones(scans, tones=5, size=256), clean_imports["pencil"][0])
     assert raw["orientation_vs_clean"] > 2.0 > fixed["orientation_vs_clean"]

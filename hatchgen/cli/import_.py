@@ -40,10 +40,12 @@ def format_report(report: dict) -> str:
     if report["resampled"]:
         r = report["resampled"]
         lines.append(f"  resampled {r['from'][0]}×{r['from'][1]} -> {r['to'][0]}×{r['to'][1]} ({r['filter']})")
-    lines.append("  tone  source            target  before -> after   seam before -> after")
+    lines.append("  tone  source            target  before -> after   seam before -> after   gradient before -> after")
     for t in report["tones"]:
+        lv = t.get("level")
         lines.append(f"  {t['tone']:>4}  {t['source'][:16]:<16}  {t['target']:.3f}   {t['darkness_before']:.3f} -> "
                      f"{t['darkness_after']:.3f}   {t['seam_ratio_before']:.2f} -> {t['seam_ratio_after']:.2f}"
+                     + (f"            {lv['gradient_before']:.3f} -> {lv['gradient_after']:.3f}" if lv else "")
                      + ("  (made tileable)" if t["seam_fixed"] else ""))
     lines.append(f"  nesting loss {report['nesting_loss_before']:.4f} -> {report['nesting_loss_after']:.4f}")
     lines.append("  tone drift per level: " + " ".join(f"{d:.4f}" for d in report["level_drift"]))
@@ -108,6 +110,8 @@ JSON document on stdout instead, its "json" key the atlas JSON's path).
               help="Scans: rotate the set so its strokes lie on the tile axes (or on --angle).")
 @click.option("--crop-border/--no-crop-border", default=True, show_default=True,
               help="Scans: crop scan borders (blank frame, black lid strip) to the largest clean square.")
+@click.option("--level/--no-level", default=True, show_default=True,
+              help="Even out each tile's low-frequency darkness (no darker band at tile edges when tiled).")
 @click.option("--angle", type=float, default=None, show_default="nearest 45°",
               help="Rotate the dominant strokes to this orientation in degrees (-90..90).")
 @click.option("--crop", "crops", multiple=True, metavar="X,Y,W,H", show_default="no crop",
@@ -117,12 +121,13 @@ JSON document on stdout instead, its "json" key the atlas JSON's path).
               help="Output folder (created if needed); the atlas's files go inside it.")
 @click.option("--json", "as_json", is_flag=True, help="Print the report as one JSON document on stdout.")
 def import_(sources, name, tones, split, size, targets, contrast_levels, nest, seamless, flat_field, deskew,
-            crop_border, angle, crops, licence, out_dir, as_json):
+            crop_border, level, angle, crops, licence, out_dir, as_json):
     """Import a hand-drawn tone set (a folder, files, or one strip) as an atlas.
 
     Cleans up scans (flat-field, deskew, border crop; each step does nothing on
     a clean set), orders the images lightest to darkest, calibrates each tone onto its target
-    darkness with a monotone tone curve, removes wrap-around seams, builds an
+    darkness with a monotone tone curve that also levels the tile's low-frequency
+    darkness (--no-level: one curve per tile), removes wrap-around seams, builds an
     area-filtered mip chain with darkness increasing at every level, and writes
     the same files as `hatchgen atlas`. Nothing is written unless every input is
     valid.
@@ -143,7 +148,7 @@ def import_(sources, name, tones, split, size, targets, contrast_levels, nest, s
     atlas, report = import_tones(list(sources), tones=tones, targets=parse_targets(targets), size=size,
                                  split=split, contrast_levels=contrast_levels, seamless=seamless, nested=nest,
                                  name=name, licence=licence, flat_field=flat_field, deskew=deskew,
-                                 crop_border=crop_border, angle=angle, crops=list(crops) or None)
+                                 crop_border=crop_border, angle=angle, crops=list(crops) or None, level=level)
     json_path = write_atlas(atlas, out, name=name)
     report = dict(report, json=str(json_path))
     if as_json:

@@ -74,7 +74,7 @@ def _bisect(fn, target: float, *, iters: int = 40) -> float:
 
 
 def calibrate_tone(tile: np.ndarray, target: float, *, ceiling: np.ndarray | None = None,
-                   tolerance: float = TOLERANCE) -> tuple[np.ndarray, dict]:
+                   tolerance: float = TOLERANCE, level: bool = False) -> tuple[np.ndarray, dict]:
     """Move the darkness of a float tile onto ``target`` with a monotone tone curve.
 
     Parameters
@@ -89,11 +89,15 @@ def calibrate_tone(tile: np.ndarray, target: float, *, ceiling: np.ndarray | Non
         (nesting) and the curve is found for the composite.
     tolerance : float
         Darkness error at which a pre-blur is not needed.
+    level : bool
+        Also even out the tile's low-frequency darkness (:func:`.level.level_tone`): the curve
+        parameter then varies smoothly over the tile, ``s`` is its start.
 
     Returns
     -------
     tile, info
-        The calibrated tile and ``{"curve": s, "blur": sigma, "darkness_before", "darkness_after"}``.
+        The calibrated tile and ``{"curve": s, "blur": sigma, "darkness_before", "darkness_after"}``
+        (with ``level``, also ``"level"``: the info of :func:`.level.level_tone`).
 
     Examples
     --------
@@ -119,8 +123,13 @@ def calibrate_tone(tile: np.ndarray, target: float, *, ceiling: np.ndarray | Non
         if err <= tolerance:
             break
     err, out, s, sigma = best
-    return out, {"curve": round(float(s), 4), "blur": float(sigma),
-                 "darkness_before": round(darkness(tile), 4), "darkness_after": round(darkness(out), 4)}
+    info = {"curve": round(float(s), 4), "blur": float(sigma)}
+    if level:
+        from .level import level_tone
+
+        out, info["level"] = level_tone(_blur(tile, sigma), target, s=s, ceiling=ceiling)
+    info.update(darkness_before=round(darkness(tile), 4), darkness_after=round(darkness(out), 4))
+    return out, info
 
 
 def choose_sources(source_darkness, targets) -> list[int]:

@@ -11,12 +11,21 @@ interior line pair (``break_vs_worst_line <= 1``, as ``seam_vs_worst_line`` in :
 
 Tile gradient: darkness of the left quarter minus the right quarter, and of the top quarter minus the
 bottom quarter.
+
+Tile orientation (:func:`tile_orientation`): the dominant stroke orientation of tileable tiles read from
+their power spectrum. A stroke family, drawn or dotted, puts its energy on the spectral line across
+it; the line through the spectrum's strongest (smoothed, ``r²``-weighted) direction modulo 90° is found,
+and the energy within ±``wedge``° of it is averaged (on the angle). Peak positions do not move under a
+pixelwise tone curve (only their weights), and energy far from the dominant axes (the diagonal lattice
+of staggered dashes, whose weight every curve changes) is left out: the structure tensor, which
+averages all of it, read the shipped comic tiles 0.50° apart before and after one calibration curve,
+this estimate 0.02° (README).
 """
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["tile_gradient", "line_break_rates", "path_break_rate", "stroke_continuity"]
+__all__ = ["tile_gradient", "tile_orientation", "line_break_rates", "path_break_rate", "stroke_continuity"]
 
 
 def _float(tile) -> np.ndarray:
@@ -38,6 +47,48 @@ def tile_gradient(tile) -> tuple[float, float]:
     q = max(1, f.shape[0] // 4)
     d = lambda a: 1.0 - float(a.mean())          # noqa: E731
     return round(d(f[:, :q]) - d(f[:, -q:]), 6), round(d(f[:q]) - d(f[-q:]), 6)
+
+
+def tile_orientation(tiles, *, wedge: float = 10.0, rmin: float = 3.0) -> float:
+    """Dominant stroke orientation (degrees counter-clockwise, modulo 90° in [−45, 45)) of tileable tiles.
+
+    The power spectra of the tiles are summed; each frequency ``(kx, ky)`` with ``rmin ≤ r ≤ n/2``
+    votes for the stroke orientation across it, weighted by power × r² (gradient energy, as in a
+    structure tensor). The strongest direction of the vote histogram (0.25° bins, smoothed by 1°)
+    is refined by the weighted mean of the votes within ``wedge``° of it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y, x = np.mgrid[0:128, 0:128]
+    >>> t = 1 - (0.5 + 0.5 * np.cos(2 * np.pi * (y + x / 16) / 8)) ** 2   # strokes rising 8 px over the tile
+    >>> round(tile_orientation([t]), 2), round(float(np.degrees(np.arctan(8 / 128))), 2)
+    (3.58, 3.58)
+    >>> tile_orientation([np.ones((64, 64))])
+    0.0
+    """
+    from scipy.ndimage import gaussian_filter1d
+
+    power = None
+    for t in tiles:
+        f = _float(t)
+        p = np.abs(np.fft.fft2(f - f.mean())) ** 2
+        power = p if power is None else power + p
+    h, w = power.shape
+    ky, kx = np.meshgrid(np.fft.fftfreq(h) * h, np.fft.fftfreq(w) * w, indexing="ij")
+    r = np.hypot(kx, ky)
+    keep = (r >= rmin) & (r <= min(h, w) / 2)
+    # the gradient direction (y grows downwards: -ky); strokes lie across it, the same modulo 90°
+    vote = (np.degrees(np.arctan2(-ky[keep], kx[keep])) + 45.0) % 90.0 - 45.0
+    weight = power[keep] * r[keep] ** 2
+    if weight.sum() <= 0:
+        return 0.0
+    hist = np.bincount(((vote + 45.0) * 4).astype(np.int64) % 360, weights=weight, minlength=360)
+    mode = float(np.argmax(gaussian_filter1d(hist, 4.0, mode="wrap"))) / 4.0 - 45.0
+    off = (vote - mode + 45.0) % 90.0 - 45.0
+    near = np.abs(off) <= wedge
+    angle = mode + float(np.sum(weight[near] * off[near]) / np.sum(weight[near]))
+    return round((angle + 45.0) % 90.0 - 45.0, 4)
 
 
 def _break(left: np.ndarray, right: np.ndarray) -> float:

@@ -131,17 +131,17 @@ def seam_sources(images, picks, seamless: bool) -> tuple[list, list, list]:
     return chosen, rows, cuts
 
 
-def calibrate_all(tiles, targets, nested: bool) -> tuple[list, list]:
-    """Calibrate each tone onto its target (nested: under the lighter calibrated tone)."""
+def calibrate_all(tiles, targets, nested: bool, level: bool = False) -> tuple[list, list]:
+    """Calibrate each tone onto its target (nested: under the lighter calibrated tone; level: evenly)."""
     done, infos = [], []
     for t, img in enumerate(tiles):
-        out, info = calibrate_tone(img, targets[t], ceiling=done[-1] if (nested and done) else None)
+        out, info = calibrate_tone(img, targets[t], ceiling=done[-1] if (nested and done) else None, level=level)
         done.append(out)
         infos.append(info)
     return done, infos
 
 
-def joint_seam_fix(calibrated, curves, targets, nested: bool) -> tuple[list, list, bool, list]:
+def joint_seam_fix(calibrated, curves, targets, nested: bool, level: bool = False) -> tuple[list, list, bool, list]:
     """One quilting cut for the whole calibrated stack where curves or nesting brought a seam back.
 
     One cut keeps the pixelwise order of the tones; a small curve then puts each mean back on its target.
@@ -157,7 +157,7 @@ def joint_seam_fix(calibrated, curves, targets, nested: bool) -> tuple[list, lis
         cand_cuts = []
         stack = make_tileable(np.stack(calibrated), band=band, feather=feather, cuts=cand_cuts,
                               above=SEAM_FIX_ABOVE)
-        cand, cand_curves = calibrate_all(list(stack), targets, nested)
+        cand, cand_curves = calibrate_all(list(stack), targets, nested, level)
         worst = max(seam_ratio(c) for c in cand)
         if worst < best[0] - 1e-9:
             best = (worst, cand, cand_curves, True, cand_cuts)
@@ -187,15 +187,16 @@ def roll_to_quietest(calibrated, fixed: list, cuts: list) -> list:
     return calibrated
 
 
-def tileable_stack(chosen, targets, *, nested: bool, seamless: bool, fixed: list, seam_rows: list, cuts: list):
+def tileable_stack(chosen, targets, *, nested: bool, seamless: bool, fixed: list, seam_rows: list, cuts: list,
+                   level: bool = False):
     """Calibrate the chosen sources and remove the seams calibration brings back; return (tiles, curves).
 
     ``cuts`` (the quilting cuts per tone) gets the shared cuts and follows any shift.
     """
-    calibrated, curves = calibrate_all(chosen, targets, nested)
+    calibrated, curves = calibrate_all(chosen, targets, nested, level)
     joint = False
     if seamless and max(seam_ratio(c) for c in calibrated) > SEAM_FIX_ABOVE:
-        calibrated, curves, joint, shared = joint_seam_fix(calibrated, curves, targets, nested)
+        calibrated, curves, joint, shared = joint_seam_fix(calibrated, curves, targets, nested, level)
         if joint:
             for row, tone_cuts in zip(seam_rows, cuts):
                 row[1] = True
@@ -209,7 +210,8 @@ def tileable_stack(chosen, targets, *, nested: bool, seamless: bool, fixed: list
                                                                          if joint else ""))
     if nested:
         fixed.append("nested: each tone composited under the lighter one (ink never disappears)")
-    fixed.append("calibrated darkness onto the targets with monotone tone curves")
+    fixed.append("calibrated darkness onto the targets with monotone tone curves" + (
+        ", levelled (local coverage even across each tile)" if level else ""))
     return calibrated, curves
 
 
@@ -245,7 +247,7 @@ def _tone_rows(infos, chosen, targets, dark, curves, seam_rows, level0, cuts):
 
     return [{"tone": t, "source": infos[chosen["picks"][t]]["file"], "target": _r(targets[t]),
              "darkness_before": _r(chosen["darkness"][chosen["picks"][t]]), "darkness_after": _r(dark[t, 0]),
-             "curve": curves[t]["curve"], "blur": curves[t]["blur"],
+             "curve": curves[t]["curve"], "blur": curves[t]["blur"], "level": curves[t].get("level"),
              "seam_ratio_before": _r(seam_rows[t][0], 3), "seam_ratio_after": _r(seam_ratio(level0[t] / 255.0), 3),
              "seam_fixed": bool(seam_rows[t][1]), "cuts": len(cuts[t]),
              "stroke_breaks": stroke_continuity(level0[t], cuts[t])["worst"]} for t in range(len(targets))]
@@ -307,7 +309,7 @@ def _params(infos, chosen, curves, scan, *, licence, nested, seamless, contrast,
 
 def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contrast_levels=False, seamless=True,
                  nested=True, name="handdrawn", licence=None, flat_field=True, deskew=True, crop_border=True,
-                 angle=None, crops=None):
+                 angle=None, crops=None, level=True):
     """Import hand-drawn or scanned tone images as an :class:`~hatchgen.atlas.Atlas`; return (atlas, report).
 
     Parameters
@@ -339,6 +341,9 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
         default: the nearest multiple of 45°.
     crops : list of "x,y,w,h", optional
         Rectangle to cut from each image first (one for all, or one per image), e.g. from a photo.
+    level : bool
+        Even out each tile's low-frequency darkness during calibration (:mod:`.level`): no darker band
+        at a tile edge when tiled.
 
     Returns
     -------
@@ -373,7 +378,7 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
     picked, seam_rows, cuts = seam_sources(images, chosen["picks"], seamless)
     loss_before = nesting_loss(picked)
     calibrated, curves = tileable_stack(picked, targets, nested=nested, seamless=seamless, fixed=fixed,
-                                        seam_rows=seam_rows, cuts=cuts)
+                                        seam_rows=seam_rows, cuts=cuts, level=level)
     level0 = to_level0(calibrated, targets, [infos[i]["file"] for i in chosen["picks"]])
     chain = mip_chain(level0, contrast=contrast_levels, fixed=fixed, notes=notes)
     params = _params(infos, chosen, curves, scan, licence=licence, nested=nested, seamless=seamless,

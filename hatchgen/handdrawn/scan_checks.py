@@ -41,11 +41,11 @@ def source_sets(side: int = 256) -> dict:
 
 
 def _orientation(atlas, tones: int = 2) -> float:
-    """Dominant stroke orientation of the lightest ``tones`` tiles (single strokes; the darker tones are
-    nested composites whose stroke lattice reads differently after each calibration curve)."""
-    from .deskew import set_orientation
+    """Dominant stroke orientation of the lightest ``tones`` tiles (:func:`.continuity.tile_orientation`;
+    single strokes: the darker tones are nested composites of several stroke families)."""
+    from .continuity import tile_orientation
 
-    return set_orientation(list(atlas.levels[0][:tones].astype(np.float64) / 255.0))["skew"]
+    return tile_orientation(list(atlas.levels[0][:tones]))
 
 
 def _angle_gap(a: float, b: float) -> float:
