@@ -141,24 +141,39 @@ def calibrate_all(tiles, targets, nested: bool, level: bool = False) -> tuple[li
     return done, infos
 
 
-def joint_seam_fix(calibrated, curves, targets, nested: bool, level: bool = False) -> tuple[list, list, bool, list]:
-    """One quilting cut for the whole calibrated stack where curves or nesting brought a seam back.
+def stack_score(tiles, cuts=None, extra=()) -> float:
+    """Worst tone's max(seam ratio / ``SEAM_FIX_ABOVE``, stroke breaks at the wrap and its cuts vs worst line).
 
-    One cut keeps the pixelwise order of the tones; a small curve then puts each mean back on its target.
-    A few cut widths are tried; the one with the quietest worst border wins (ties: the first).
+    ≤ 1: every tile passes both wrap checks. ``cuts`` are each tone's own cuts, ``extra`` cuts all share.
+    """
+    from .continuity import stroke_continuity
+
+    cuts = cuts or [[] for _ in tiles]
+    return max(max(seam_ratio(t) / SEAM_FIX_ABOVE, stroke_continuity(t, list(c) + list(extra))["worst"])
+               for t, c in zip(tiles, cuts))
+
+
+def joint_seam_fix(calibrated, curves, targets, nested: bool, level: bool = False,
+                   cuts=None) -> tuple[list, list, bool, list]:
+    """One quilting cut for the whole calibrated stack where curves or nesting brought a seam or a
+    stroke break at the wrap back (:func:`stack_score` above 1).
+
+    One cut keeps the pixelwise order of the tones; the stack is then calibrated again (means back on
+    target). A few cut widths are tried; the one with the lowest :func:`stack_score` wins (ties: the
+    first). ``cuts``: each tone's earlier cuts (measured with the new ones).
     Returns (tiles, curves, whether a cut was made, the shared cuts).
     """
     side = calibrated[0].shape[0]
-    best = (max(seam_ratio(c) for c in calibrated), calibrated, curves, False, [])
+    best = (stack_score(calibrated, cuts), calibrated, curves, False, [])
     bands = sorted({min(48, max(8, side // 8)), min(max(8, side // 6), side // 4), side // 4})
     for band, feather in [(b, None) for b in bands] + [(b, b / 2 - 1) for b in bands]:
-        if best[0] <= SEAM_FIX_ABOVE and feather is not None:
+        if best[0] <= 1.0 and feather is not None:
             break
         cand_cuts = []
         stack = make_tileable(np.stack(calibrated), band=band, feather=feather, cuts=cand_cuts,
                               above=SEAM_FIX_ABOVE)
         cand, cand_curves = calibrate_all(list(stack), targets, nested, level)
-        worst = max(seam_ratio(c) for c in cand)
+        worst = stack_score(cand, cuts, cand_cuts)
         if worst < best[0] - 1e-9:
             best = (worst, cand, cand_curves, True, cand_cuts)
     _, out, out_curves, joint, cuts = best
@@ -189,14 +204,15 @@ def roll_to_quietest(calibrated, fixed: list, cuts: list) -> list:
 
 def tileable_stack(chosen, targets, *, nested: bool, seamless: bool, fixed: list, seam_rows: list, cuts: list,
                    level: bool = False):
-    """Calibrate the chosen sources and remove the seams calibration brings back; return (tiles, curves).
+    """Calibrate the chosen sources and remove the seams and wrap breaks calibration brings back;
+    return (tiles, curves).
 
     ``cuts`` (the quilting cuts per tone) gets the shared cuts and follows any shift.
     """
     calibrated, curves = calibrate_all(chosen, targets, nested, level)
     joint = False
-    if seamless and max(seam_ratio(c) for c in calibrated) > SEAM_FIX_ABOVE:
-        calibrated, curves, joint, shared = joint_seam_fix(calibrated, curves, targets, nested, level)
+    if seamless and stack_score(calibrated, cuts) > 1.0:
+        calibrated, curves, joint, shared = joint_seam_fix(calibrated, curves, targets, nested, level, cuts)
         if joint:
             for row, tone_cuts in zip(seam_rows, cuts):
                 row[1] = True
