@@ -17,10 +17,11 @@ from hypothesis import strategies as st
 from hatchgen.errors import InputError
 from hatchgen.handdrawn import import_tones
 from hatchgen.handdrawn.border import border_mask, largest_clean_square
-from hatchgen.handdrawn.continuity import stroke_continuity, tile_gradient
+from hatchgen.handdrawn.continuity import stroke_continuity, tile_gradient, tile_orientation
 from hatchgen.handdrawn.degrade import random_case, simulate_scan, simulate_set
 from hatchgen.handdrawn.deskew import set_orientation, skew_rotation
 from hatchgen.handdrawn.flatfield import flatten_set, paper_field
+from hatchgen.handdrawn.level import level_tone
 from hatchgen.handdrawn.scan_checks import compare_imports, source_sets
 
 HARDEST = {"skew": -3.0, "falloff": 0.25, "direction": 30.0, "paper": 0.75, "noise": 0.03, "quality": 70,
@@ -49,8 +50,9 @@ def test_a_degraded_scan_imports_like_the_clean_set(sets, clean_imports, name, c
     assert f["darkness_error"] <= 0.01                      # each tone on its target
     assert f["monotone"] and f["nesting_loss"] == 0.0 and f["seam_ratio"] <= 1.2
     assert f["deskewed_vs_clean"] <= 0.5                     # the strokes right after deskew
-    assert f["orientation_vs_clean"] <= 1.2                  # on the imported tiles (issue: 0.5; README)
-    assert f["gradient_abs"] <= 0.06                         # issue: 0.02 (README: where it is missed)
+    assert f["orientation_vs_clean"] <= 0.5                  # on the imported tiles
+    assert f["gradient_abs"] <= 0.02 and f["gradient_vs_clean"] <= 0.02
+    assert max(f["breaks_wrap"], f["breaks_cuts"]) <= 1.0   # no stroke breaks worse than an interior line
     assert report["scan"]["flat_field"]["paper_level"] == pytest.approx(case["paper"], abs=0.03)
     assert all(report["scan"]["flat_field"]["flattened"])
 
@@ -144,3 +146,46 @@ def test_a_photo_crop_and_bad_crops_and_angles(sets):
             import_tones(photos, tones=2, crops=crops)
     with pytest.raises(InputError, match=r"^angle: 120.0 is out of range \(allowed: degrees in -90..90\)"):
         import_tones(photos, tones=2, angle=120.0)
+
+
+def _uneven_set(sets):
+    """The pencil set drawn denser at the left: darkness × (1.3 → 0.7) across the tile (wraps: a cosine)."""
+    x = np.arange(256)
+    gain = 1.0 + 0.3 * np.cos(2 * np.pi * x / 256)[None, :]
+    return [1.0 - np.clip((1.0 - t) * gain, 0.0, 1.0) for t in sets["pencil"]]
+
+
+def test_levelling_removes_a_density_gradient_and_keeps_targets_nesting_and_strokes(sets):
+    tiles = _uneven_set(sets)
+    plain, _ = import_tones(tiles, tones=5, size=256, level=False)
+    levelled, report = import_tones(tiles, tones=5, size=256)
+    worst = lambda a: max(np.abs(tile_gradient(t)).max() for t in a.levels[0])   # noqa: E731
+    assert worst(plain) > 0.06 and worst(levelled) <= 0.02
+    assert all(t["level"]["gradient_after"] < t["level"]["gradient_before"] for t in report["tones"][1:])
+    assert np.abs(levelled.darkness()[:, 0] - np.asarray(levelled.targets)).max() <= 0.01
+    assert report["nesting_loss_after"] == 0.0 and report["monotone_every_level"]
+    def edges(a):                                            # mean gradient magnitude: stroke edge sharpness
+        return float(np.mean([np.hypot(*np.gradient(t / 255.0)).mean() for t in a.levels[0]]))
+    assert edges(levelled) >= 0.97 * edges(plain)            # strokes stay as crisp (no greyed ink)
+
+
+def test_level_tone_evens_coverage_under_a_ceiling():
+    rng = np.random.default_rng(2)
+    ramp = np.cos(2 * np.pi * np.arange(128) / 128)[None, :] * 0.25
+    src = np.clip(rng.random((128, 128)) + ramp, 0, 1)
+    ceiling = np.where(rng.random((128, 128)) < 0.1, 0.0, 1.0)
+    out, info = level_tone(src, 0.5, ceiling=ceiling)
+    assert (out <= ceiling).all() and abs(1 - out.mean() - 0.5) < 0.002
+    assert info["spread_after"] < 0.25 * info["spread_before"] and info["gradient_after"] <= 0.02
+
+
+def test_tile_orientation_reads_a_rotation_and_ignores_a_tone_curve(sets):
+    from skimage.transform import rotate
+
+    from hatchgen.handdrawn.calibrate import levels_curve
+
+    tiles = sets["comic"][:2]
+    base = tile_orientation(tiles)
+    assert abs(tile_orientation([levels_curve(t, 0.4) for t in tiles]) - base) < 0.1
+    turned = [rotate(np.tile(t, (3, 3)), 1.5, order=3)[256:512, 256:512] for t in tiles]
+    assert abs(tile_orientation(turned) - base - 1.5) < 0.3
