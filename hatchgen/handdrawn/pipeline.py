@@ -358,8 +358,7 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
     crops : list of "x,y,w,h", optional
         Rectangle to cut from each image first (one for all, or one per image), e.g. from a photo.
     level : bool
-        Even out each tile's low-frequency darkness during calibration (:mod:`.level`): no darker band
-        at a tile edge when tiled.
+        Even out each tile's low-frequency darkness while calibrating (:mod:`.level`): no bands when tiled.
 
     Returns
     -------
