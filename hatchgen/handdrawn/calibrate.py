@@ -125,11 +125,30 @@ def calibrate_tone(tile: np.ndarray, target: float, *, ceiling: np.ndarray | Non
     err, out, s, sigma = best
     info = {"curve": round(float(s), 4), "blur": float(sigma)}
     if level:
-        from .level import level_tone
-
-        out, info["level"] = level_tone(_blur(tile, sigma), target, s=s, ceiling=ceiling)
+        out, info["level"], info["blur"] = _levelled(tile, target, sigma, s, ceiling)
     info.update(darkness_before=round(darkness(tile), 4), darkness_after=round(darkness(out), 4))
     return out, info
+
+
+def _levelled(tile, target, sigma, s, ceiling):
+    """:func:`.level.level_tone` from the calibration's blur up: where the curve leaves a gradient across
+    the tile above ``LEVEL_GRADIENT`` (binary or solid ink has no greys to move) the next pre-blur of
+    ``BLURS`` is tried, and taken only where it halves that gradient (strokes stay sharp where a blur
+    would not help). Returns (tile, info, blur)."""
+    from .level import LEVEL_GRADIENT, level_tone
+
+    best = None
+    for blur in [b for b in BLURS if b >= sigma]:
+        src = _blur(tile, blur)
+        if blur != sigma:
+            s = _bisect(lambda p, src=src: darkness(levels_curve(src, p) if ceiling is None
+                                                    else np.minimum(levels_curve(src, p), ceiling)), target)
+        out, info = level_tone(src, target, s=s, ceiling=ceiling)
+        if best is None or info["gradient_after"] < best[1]["gradient_after"] / 2:
+            best = (out, info, float(blur))      # a blur is taken only where it unlocks the curve
+        if best[1]["gradient_after"] <= LEVEL_GRADIENT:
+            break
+    return best
 
 
 def choose_sources(source_darkness, targets) -> list[int]:

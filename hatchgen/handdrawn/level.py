@@ -12,16 +12,20 @@ dropped: it greys solid ink where the drawing is dense and cannot darken solid i
 sparse, measured in the README).
 
 The field is found by a few damped Newton steps on the smoothed coverage, then one global offset
-(bisection) puts the mean exactly on the target. With a ``ceiling`` (the lighter, already calibrated
+(bisection) puts the mean exactly on the target. Binary or solid ink has no greys for a curve to
+move: where the curve alone leaves a quarter gradient above ``LEVEL_GRADIENT``, the calibration blurs
+the tile by a fraction of a pixel first, as it does to reach a target (:func:`.calibrate.calibrate_tone`),
+if that halves the gradient. With a ``ceiling`` (the lighter, already calibrated
 tone) the levelled tile is the composite ``min(curve(tile), ceiling)``, so nesting is kept.
 """
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["local_darkness", "level_tone", "LEVEL_SIGMA"]
+__all__ = ["local_darkness", "level_tone", "LEVEL_SIGMA", "LEVEL_GRADIENT"]
 
-LEVEL_SIGMA = 1.0 / 8.0   #: Gaussian sigma of the local coverage, as a share of the tile side
+LEVEL_SIGMA = 1.0 / 24.0   #: Gaussian sigma of the local coverage, as a share of the tile side (about 11 px at 256²)
+LEVEL_GRADIENT = 0.01     #: a levelled tile's quarter gradient above this tries a sub-pixel pre-blur (half 0.02)
 _WORK_SIDE = 256          #: the coverage is estimated on a box-reduced copy at most this big
 
 

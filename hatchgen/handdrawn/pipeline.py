@@ -104,27 +104,47 @@ def order_and_choose(images, infos, targets, notes: list, fixed: list) -> dict:
     return {"darkness": source_dark, "order": order, "monotone": monotone, "picks": picks}
 
 
-def seam_sources(images, picks, seamless: bool) -> tuple[list, list, list]:
+def _calibration_preview(img, target):
+    """The global calibration curve ``img`` will get for ``target``, as a stack -> stack function."""
+    from .calibrate import _blur, levels_curve
+
+    _, info = calibrate_tone(img, target)
+    return lambda stack: np.stack([levels_curve(_blur(t, info["blur"]), info["curve"]) for t in stack])
+
+
+def seam_sources(images, picks, seamless: bool, targets=None) -> tuple[list, list, list]:
     """Each picked source made tileable on its own where its seam ratio is above ``SEAM_FIX_ABOVE``
     or strokes break at its wrap (a cyclic shift when that is enough, else quilting).
 
+    With ``targets``, stroke breaks (at the wrap and at candidate cuts) are measured on the source as its
+    calibration curve will show it (binary thresholds move with the curve), not on the raw source.
     Returns (tiles, [seam ratio before, fixed] per tone, the quilting cuts of each tone).
     """
     from .continuity import stroke_continuity
 
     chosen, rows, cuts = [], [], []
-    for i in picks:
-        before = seam_ratio(images[i])
-        broken = stroke_continuity(images[i])["worst"] > 1.0
+    for t, i in enumerate(picks):
+        img = images[i]
+        preview = None if targets is None else _calibration_preview(img, targets[t])
+        look = (lambda x: x[None]) if preview is None else (lambda x: preview(x[None]))
+        before = seam_ratio(img)
+        broken = stroke_continuity(look(img)[0])["worst"] > 1.0
         did = bool(seamless and (before > SEAM_FIX_ABOVE or broken))
         tone_cuts = []
-        img = images[i]
         if did:
             # a cyclic shift cuts no stroke: it is enough when the wrap is only a busier line
             dy, dx = quietest_roll(img[None])
             rolled = np.roll(img, (-dy, -dx), axis=(0, 1))
-            whole = seam_ratio(rolled) <= SEAM_FIX_ABOVE and stroke_continuity(rolled)["worst"] <= 1.0
-            img = rolled if whole else make_tileable(img, cuts=tone_cuts, above=SEAM_FIX_ABOVE)
+            whole = seam_ratio(rolled) <= SEAM_FIX_ABOVE and stroke_continuity(look(rolled)[0])["worst"] <= 1.0
+            if whole:
+                img = rolled
+            else:
+                quilted = make_tileable(img[None], cuts=tone_cuts, above=SEAM_FIX_ABOVE, preview=preview)[0]
+                if stroke_continuity(look(quilted)[0], tone_cuts)["worst"] <= 1.0:
+                    img = quilted
+                else:       # no cut of its own that keeps strokes: left to the shared cut after calibration
+                    tone_cuts.clear()
+                    did = False
         chosen.append(img)
         rows.append([before, did])
         cuts.append(tone_cuts)
@@ -390,7 +410,7 @@ def import_tones(sources, *, tones=5, targets=None, size=None, split=None, contr
         fixed.append(f"resampled {resampled['from'][0]}×{resampled['from'][1]} to {side}×{side} "
                      "(power-of-two square)")
     chosen = order_and_choose(images, infos, targets, notes, fixed)
-    picked, seam_rows, cuts = seam_sources(images, chosen["picks"], seamless)
+    picked, seam_rows, cuts = seam_sources(images, chosen["picks"], seamless, targets)
     loss_before = nesting_loss(picked)
     calibrated, curves = tileable_stack(picked, targets, nested=nested, seamless=seamless, fixed=fixed,
                                         seam_rows=seam_rows, cuts=cuts, level=level)

@@ -61,7 +61,8 @@ def compare_imports(atlas, report, clean_atlas, control_atlas=None, clean_report
     ``control_atlas``, when given, is the import of the same scan geometry (skew, frame, lid) with no
     photometric damage (white paper, no falloff, no noise, no JPEG): the crop and the cyclic shift
     then take the same part of the drawing, so ``gradient_vs_control`` isolates the light falloff
-    left over from the drawing's own density changes, which ``gradient_vs_clean`` also contains.
+    left over from the drawing's own density changes (a diagnostic: ``ok`` holds ``gradient_vs_clean``,
+    the issue's figure, and ``gradient_abs`` to the bound).
     """
     from hatchgen.measure import measure_atlas
 
@@ -92,7 +93,9 @@ def compare_imports(atlas, report, clean_atlas, control_atlas=None, clean_report
         figures["gradient_vs_control"] = round(float(max(
             np.abs(np.subtract(tile_gradient(a), tile_gradient(c))).max()
             for a, c in zip(lv, control_atlas.levels[0]))), 4)
-    gradient = figures.get("gradient_vs_control", figures["gradient_vs_clean"])
+    # the issue's bound is against the clean import; the absolute gradient is held to it too (a tile with
+    # a gradient bands when tiled, whatever the clean import does); gradient_vs_control is a diagnostic
+    gradient = max(figures["gradient_vs_clean"], figures["gradient_abs"])
     figures["ok"] = bool(gradient <= LIMITS["gradient"]
                          and figures["darkness_error"] <= LIMITS["darkness"]
                          and figures["orientation_vs_clean"] <= LIMITS["orientation"]

@@ -15,7 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["seam_ratio", "make_tileable", "resample_periodic"]
+__all__ = ["seam_ratio", "make_tileable", "resample_periodic", "PASS_MARGIN"]
+
+#: a quilting candidate is taken at once when its score (:func:`_candidate_score`) is at most this; else
+#: the best of all: the tone curve and nesting applied after the cut move the ink threshold a little
+PASS_MARGIN = 0.85
 
 
 def seam_ratio(tile: np.ndarray) -> float:
@@ -142,14 +146,16 @@ def _candidate_score(f, out, paths, band, feather, seam_bound):
 
 
 def _fix_vertical_seam(f: np.ndarray, band: int, feather: float, cuts: list | None = None,
-                       replacement: str = "matched", seam_bound: float = 1.2) -> np.ndarray:
+                       replacement: str = "matched", seam_bound: float = 1.2, preview=None) -> np.ndarray:
     """Remove the seam between the last and the first column of a (T, n, n) stack, one cut for all tones.
 
     With ``"matched"`` replacement each candidate band is quilted and measured (seam ratio against
     ``seam_bound``, stroke breaks at the cuts against the worst interior line pair,
-    :mod:`.continuity`); the first candidate that passes both wins, else the best score.
+    :mod:`.continuity`); the first candidate that passes both with ``PASS_MARGIN`` to spare wins, else
+    the best score.
     With ``cuts`` a list, the two cut paths are appended as per-row columns (the first column of the
-    switched-to side) in the tile's own coordinates.
+    switched-to side) in the tile's own coordinates. ``preview`` (stack -> stack) is applied before
+    measuring: the candidates are judged as they will look after it (e.g. the tone's calibration curve).
     """
     a = np.roll(f, band, axis=2)[:, :, : 2 * band]         # the band around the wrap, seam in the middle
     keep = int(np.ceil(feather / 2)) + 1                    # keep the feathered cuts inside each half band
@@ -159,17 +165,18 @@ def _fix_vertical_seam(f: np.ndarray, band: int, feather: float, cuts: list | No
         if replacement == "quietest":
             best = (0.0, out, paths)
             break
-        score = _candidate_score(f, out, paths, band, feather, seam_bound)
+        look = (lambda x: x) if preview is None else preview
+        score = _candidate_score(look(f), look(out), paths, band, feather, seam_bound)
         if best is None or score < best[0] - 1e-12:
             best = (score, out, paths)
-        if score <= 1.0:
+        if score <= PASS_MARGIN:
             break
     if cuts is not None:
         cuts.extend(best[2])
     return best[1]
 
 
-def _directions_to_fix(f: np.ndarray, above: float | None) -> tuple[bool, bool]:
+def _directions_to_fix(f: np.ndarray, above: float | None, preview=None) -> tuple[bool, bool]:
     """(x, y): whether the left/right and top/bottom wrap need a cut.
 
     Without ``above``: both. With it: where the worst tone's seam ratio exceeds ``above``, or where
@@ -183,14 +190,15 @@ def _directions_to_fix(f: np.ndarray, above: float | None) -> tuple[bool, bool]:
 
     ratios = np.array([seam_ratios(t)[:2] for t in f]).max(axis=0)
     breaks = {"x": 0.0, "y": 0.0}
-    for t in f:
+    for t in (f if preview is None else preview(f)):
         for row in stroke_continuity(t)["boundaries"]:
             breaks[row["axis"]] = max(breaks[row["axis"]], row["break_vs_worst_line"])
     return bool(ratios[0] > above or breaks["x"] > 1.0), bool(ratios[1] > above or breaks["y"] > 1.0)
 
 
 def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float | None = None,
-                  cuts: list | None = None, above: float | None = None, replacement: str = "matched") -> np.ndarray:
+                  cuts: list | None = None, above: float | None = None, replacement: str = "matched",
+                  preview=None) -> np.ndarray:
     """Remove the wrap-around seams of a (n, n) tile or a (T, n, n) stack by quilting.
 
     Near each wrap border the tile is replaced by a band taken around the
@@ -217,6 +225,9 @@ def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float 
         strokes (:func:`_directions_to_fix`); default: both directions.
     replacement : {"matched", "quietest"}
         How the replacement band is chosen (:func:`_replacement_column`).
+    preview : callable, optional
+        ``(T, n, n) -> (T, n, n)`` applied before stroke breaks and candidates are measured (the
+        calibration curve the tiles will get), so a cut is judged as it will be seen.
 
     Examples
     --------
@@ -234,13 +245,15 @@ def make_tileable(tiles: np.ndarray, *, band: int | None = None, feather: float 
     band = max(4, min(band, n // 4))
     feather = float(feather or band / 4)
     feather = float(np.clip(feather, 1.0, (band - 2) / 2))
-    need = _directions_to_fix(f, above)
+    need = _directions_to_fix(f, above, preview)
     xs, ys = [], []
     bound = above or 1.2
     if need[0]:
-        f = _fix_vertical_seam(f, band, feather, xs, replacement, bound)
+        f = _fix_vertical_seam(f, band, feather, xs, replacement, bound, preview)
     if need[1]:
-        f = np.swapaxes(_fix_vertical_seam(np.swapaxes(f, 1, 2), band, feather, ys, replacement, bound), 1, 2)
+        turned = None if preview is None else (lambda x: np.swapaxes(preview(np.swapaxes(x, 1, 2)), 1, 2))
+        f = np.swapaxes(_fix_vertical_seam(np.swapaxes(f, 1, 2), band, feather, ys, replacement, bound, turned),
+                        1, 2)
     if cuts is not None:
         cuts.extend([{"axis": "x", "at": at, "feather": feather} for at in xs]
                     + [{"axis": "y", "at": at, "feather": feather} for at in ys])
