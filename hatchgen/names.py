@@ -17,10 +17,14 @@ from __future__ import annotations
 
 import types
 
-__all__ = ["STYLES", "GENERATED_PRESETS", "HANDDRAWN_PRESETS", "SEED_KEYS", "PRESET_NAMES", "PRESET"]
+__all__ = ["STYLES", "DIAGONAL_HATCH_STYLES", "GENERATED_PRESETS", "HANDDRAWN_PRESETS", "SEED_KEYS", "PRESET_NAMES", "PRESET"]
 
 #: stroke styles (hatchgen.styles.<name>), in the order the CLI lists them
 STYLES = ("crosshatch", "stipple", "bricks")
+#: styles whose first stroke family runs diagonally in the tile (the level sets of u + v): an object-space
+#: mapping turns them 45 degrees to lay that family along its chosen direction; others keep their drawn
+#: orientation (bricks, stipple, hand-drawn sets)
+DIAGONAL_HATCH_STYLES = ("crosshatch",)
 #: presets made by the generator: one per style
 GENERATED_PRESETS = STYLES
 #: shipped hand-drawn sets (assets/atlases/handdrawn/<name>.json)

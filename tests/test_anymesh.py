@@ -74,6 +74,13 @@ def test_seams_without_uv_fall_far_below_the_box_projection(renderer, gl_ctx, me
         assert default < 0.05, (name, default)
 
 
+def test_default_seams_at_most_the_uv_mapped_teapots(renderer, gl_ctx, meshes, reference):
+    """Issue 16's bound: the default's seam share on every test mesh <= the uv-mapped teapot's."""
+    teapot = seams_of(renderer, load_mesh("teapot", tessellation=12), mapping="uv")
+    for name, mesh in {**meshes, "reference sphere": reference}.items():
+        assert seams_of(renderer, mesh) <= teapot, (name, teapot)
+
+
 def test_seam_metric_sees_a_box_projection_seam(gl_ctx):
     """Two stripe orientations meeting on a line inside the object: the seam pixels sit on that line."""
     img = np.ones((128, 128))
@@ -178,3 +185,42 @@ def test_direction_field_is_tangent_unit_and_ignores_uv_seams():
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
     same = np.abs(np.einsum("ij,ij->i", T, T[first][inverse.reshape(-1)]))
     assert same.min() > 0.999             # split copies of a vertex get the same line
+
+
+def _doubled_angle_of_strokes(renderer, scene, mesh, band=(0.35, 0.9)):
+    """(structure-tensor doubled-angle unit vectors (N, 2), their pixel coordinates (N, 2)) on coherent mid tones."""
+    image, g = brightness(renderer.render(scene, mesh=mesh)), renderer.gbuffer(scene, mesh=mesh)
+    unit, coherence = sm.orientation_field(image)
+    region = sm.region_mask(g["mask"], g["lighting"], margin=12, band=band) & (coherence > 0.3)
+    return unit[region], np.argwhere(region)
+
+
+SIDE_VIEW = {"output": {"size": [512, 512]}, "camera": {"theta": 1.5708, "phi": 0.6, "r": 2.6},
+             "light": {"theta": 1.2, "phi": 0.6}}
+
+
+def test_side_strokes_run_along_the_height_level_sets(renderer, gl_ctx, reference):
+    """Seen from the side, the default cross-hatching runs horizontally (the level sets of y: X|Z borders continue)."""
+    hatch, _ = _doubled_angle_of_strokes(renderer, parse_scene(SIDE_VIEW), reference)
+    assert np.median(hatch[:, 0]) > 0.6                 # (1, 0): horizontal; vertical strokes give -1
+
+
+def test_bricks_keep_their_drawn_orientation(renderer, gl_ctx, reference):
+    """No 45-degree turn for bricks: on the side of an upright sphere the mortar rows run horizontally
+    as drawn (turned, they run diagonally and the projections meet in chevrons)."""
+    side = SIDE_VIEW
+    bricks, _ = _doubled_angle_of_strokes(renderer, parse_scene({**side, "style": {"atlas": "bricks"}}), reference)
+    assert np.median(bricks[:, 0]) > 0.4                 # horizontal (the old turned mapping: -0.51)
+
+
+def test_top_strokes_run_in_rings_around_the_vertical(renderer, gl_ctx, reference):
+    """Seen from above, the strokes of the Y projection turn to follow N x Y: rings around the pole."""
+    top = parse_scene({"output": {"size": [512, 512]}, "camera": {"theta": 0.01, "r": 2.6},
+                       "light": {"theta": 0.6, "phi": 0.3}, "style": {"highlights": False}})
+    unit, where = _doubled_angle_of_strokes(renderer, top, reference, band=(0.3, 0.95))
+    r = where[:, ::-1] - 255.5                           # (x, y) from the pole's image (the frame centre)
+    keep = np.hypot(r[:, 0], r[:, 1]) > 40
+    ring = np.stack([r[:, 1] ** 2 - r[:, 0] ** 2, -2 * r[:, 0] * r[:, 1]], -1)[keep]   # direction (-y, x), doubled
+    ring /= np.linalg.norm(ring, axis=1, keepdims=True)
+    angle = np.degrees(0.5 * np.arccos(np.clip(np.einsum("ij,ij->i", unit[keep], ring), -1, 1)))
+    assert keep.sum() > 2000 and np.median(angle) < 20.0, (keep.sum(), np.median(angle))

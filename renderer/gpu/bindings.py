@@ -8,6 +8,7 @@ uniforms the compiler optimized away.
 from __future__ import annotations
 
 from hatchgen.errors import InputError
+from hatchgen.names import DIAGONAL_HATCH_STYLES
 from renderer.gpu import programs as gp
 from renderer.scene.effects import effects
 from renderer.scene.shaders import EDGE_RAMP, REGISTRY, SHADER
@@ -36,6 +37,7 @@ def uniform_values(scene, setup: dict) -> dict:
         "uCool": scene.gooch.cool, "uWarm": scene.gooch.warm, "uAlpha": scene.gooch.alpha,
         "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
         "uScreenTile": st.atlas_size / st.uv_scale[0], "uStrokeDensity": st.stroke_density,
+
     }
 
 
@@ -66,6 +68,8 @@ def bind_scene(program, scene, fragment: str, setup: dict, textures) -> None:
     """Set ``scene``'s uniforms on ``program`` and bind its textures (none for the ``gbuffer`` stage)."""
     for name, value in uniform_values(scene, setup).items():
         gp.set_uniform(program, name, value)
+    if "MAPPING_OBJECT" in effects(scene):
+        gp.set_uniform(program, "uMappingTurn", float(textures.atlas().style in DIAGONAL_HATCH_STYLES))
     if fragment == SHADER.gbuffer:
         return
     for unit, (name, tex) in enumerate(texture_units(scene, fragment, textures)):

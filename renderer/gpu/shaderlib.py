@@ -43,7 +43,7 @@ FEATURES = {
     # beyond the seed
     "MODE_THRESHOLD": ("shader", "pen-and-ink: one threshold texture (tone at which each texel inks), AA smoothstep"),
     "DIRECTION_SURFACE": ("shader", "pen-and-ink: atlas lookup rotated per fragment to follow the mesh's direction field"),
-    "MAPPING_OBJECT": ("shader", "pen-and-ink: atlas projected along the object axis the normal faces most, at [style].stroke_density (one fetch)"),
+    "MAPPING_OBJECT": ("shader", "pen-and-ink: atlas projected along the object axis the normal faces most, at [style].stroke_density, strokes along the height level sets (one fetch)"),
     "DIRECTION_SCREEN": ("shader", "pen-and-ink: atlas looked up in screen space (fixed stroke direction on the page)"),
     "OUTLINE_SCREEN": ("state", "second pass: edges from depth and normal discontinuities of a G-buffer-lite target"),
     "OUTLINE_HULL": ("state", "second pass: inverted hull (front faces culled, pushed along normals) + crease lines"),

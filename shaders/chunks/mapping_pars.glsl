@@ -1,38 +1,58 @@
-// Object-space atlas mapping (MAPPING_OBJECT): the atlas is projected along an object axis at
+// Object-space atlas mapping (MAPPING_OBJECT): the atlas is projected along object axes at
 // uStrokeDensity tiles per unit length (the mesh fits a unit sphere), so strokes keep one world scale on
-// any mesh whatever its uv. ONE fetch per fragment (on llvmpipe a second trilinear fetch costs ~0.5x
-// Phong and skipping it by a branch saves nothing): each fragment takes the projection its normal faces
-// most, the choice dithered per object-space cell (MAPPING_CELL tiles) by up to MAPPING_JITTER of |N|,
-// so where two projections meet their strokes interleave cell by cell instead of meeting on a line.
-// Each projection is rotated 45 degrees so the atlas's first (diagonal) hatch runs along its s axis:
-// y on the X and Z projections (upright strokes on the sides), x on the Y projection (top, bottom).
-// Across X|Z and X|Y borders the strokes of both projections continue each other; across Y|Z they cross
-// at 90 degrees and the interleaved cells read as cross-hatching (three planar projections cannot all
-// agree). The fetch uses the implicit derivatives (textureLod or textureGrad cost ~0.2x Phong more on
-// llvmpipe): a pixel quad straddling two projections takes a coarser mip level at that one quad.
-// With DIRECTION_SURFACE the chosen projection is rotated so the strokes follow the mesh's direction
-// field (renderer.meshes.directions, the vertex tensor T T^T), in MAPPING_TURNS fixed rotations (no
-// swirl: each is a rigid rotation of the projection), the rotation rounded stochastically per cell.
+// any mesh whatever its uv.
+//
+// Stroke orientation (uMappingTurn = 1, an atlas whose first hatch is diagonal: the generated
+// cross-hatching): every projection is turned so its first hatch runs along the level sets of the
+// object's height y, i.e. along N x Y, a field that is continuous on the whole surface but at the
+// points where N is vertical:
+//   X and Z projections, (s, t) = (z, y) and (x, y): the level sets of t = y, the same lines in both
+//     (X|Z borders continue exactly);
+//   Y projection (tops and bottoms), (s, t) = (x, z) rotated so s runs along (-N.z, N.x), the ring
+//     direction, in MAPPING_TURNS fixed rotations around the circle (no swirl: each is a rigid rotation
+//     of the plane), the rotation rounded stochastically per object-space cell (MAPPING_CELL tiles);
+//     within RING_FALLBACK (in |N.x| + |N.z|) of vertical (a flat top) it falls back to none.
+// So the strokes of neighbouring projections run the same way wherever they meet. The 45-degree turn
+// (st_to_uv) puts the atlas's diagonal first hatch on s. uMappingTurn = 0 (an atlas whose style is not
+// in hatchgen.names.DIAGONAL_HATCH_STYLES: bricks, stipple, hand-drawn sets): the atlas keeps its drawn
+// orientation, u along s and v along t (upright on the sides), and the Y projection is not rotated.
+//
+// One fetch per fragment (on llvmpipe a second trilinear fetch costs ~0.3x Phong, and a branch skipping
+// it where its weight is 0 saves nothing): each fragment takes the projection its normal faces most, the
+// choice dithered per cell by up to MAPPING_JITTER of |N|, so where two projections meet their strokes
+// (running the same way) interleave cell by cell instead of meeting on a line.
+// The fetches use the implicit derivatives (textureLod or textureGrad cost ~0.2x Phong more on
+// llvmpipe): a pixel quad straddling a rotation step takes a coarser mip level at that one quad.
+// With DIRECTION_SURFACE every projection (planes (y, z), (x, z), (y, x)) is rotated so the strokes
+// follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in uniform
+// stochastic turns (atan and a table of directions).
 uniform float uStrokeDensity;
+uniform float uMappingTurn;
 #define MAPPING_JITTER 0.2
 #define MAPPING_CELL 0.125
-#define MAPPING_TURNS 16.0
+#define MAPPING_TURNS 32.0
+#define RING_FALLBACK 0.15
 #ifdef DIRECTION_SURFACE
 in vec3 vFieldDiagonal;      // T T^T: xx, yy, zz
 in vec3 vFieldOffDiagonal;   // T T^T: xy, yz, xz
 #endif
 vec3 mapP;          // density-scaled object position
+vec3 mapN;          // the unit normal
 int mapAxis;        // the projection: 0 X, 1 Y, 2 Z
 vec3 mapCellHash;   // per-cell random numbers in [0, 1)
 
 // plane coordinates (s, t) of projection 0 (X), 1 (Y), 2 (Z): the first hatch runs along s
 vec2 plane_st(vec3 p, int axis) {
-    return axis == 0 ? p.yz : (axis == 1 ? p.xz : p.yx);
+#ifdef DIRECTION_SURFACE
+    return axis == 0 ? p.yz : (axis == 1 ? p.xz : p.yx);     // the field turns them anyway
+#else
+    return axis == 0 ? p.zy : (axis == 1 ? p.xz : p.xy);
+#endif
 }
 
-// a 45-degree rotation: the atlas's first hatch (level sets of u + v) runs along s
+// the 45-degree turn (uMappingTurn = 1): the atlas's first hatch (level sets of u + v) runs along s
 vec2 st_to_uv(vec2 st) {
-    return vec2(st.y + st.x, st.y - st.x) * 0.70710678;
+    return uMappingTurn > 0.5 ? vec2(st.y + st.x, st.y - st.x) * 0.70710678 : st;
 }
 
 vec3 cell_hash(vec3 cell) {      // spatial hash of an object-space cell -> three numbers in [0, 1)
@@ -44,32 +64,81 @@ vec3 cell_hash(vec3 cell) {      // spatial hash of an object-space cell -> thre
 
 void set_mapping(vec3 P, vec3 N) {
     mapP = P * uStrokeDensity;
+    mapN = N;
     mapCellHash = cell_hash(floor(mapP / MAPPING_CELL));
     vec3 a = abs(N) + MAPPING_JITTER * (mapCellHash - 0.5);
     mapAxis = a.x >= max(a.y, a.z) ? 0 : (a.y >= a.z ? 1 : 2);
 }
 
 #ifdef DIRECTION_SURFACE
-// angle of the field in projection ``axis``'s (s, t) plane, in [0, pi)
-float field_angle(int axis) {
+// the field's direction in projection ``axis``'s (s, t) plane: (cos a, sin a), a in [0, pi)
+vec2 stroke_direction(int axis) {
     vec3 d = vFieldDiagonal, o = vFieldOffDiagonal;
     // (M_ss, M_tt, M_st) of the tensor in the projection's (s, t) axes
     vec3 m = axis == 0 ? vec3(d.y, d.z, o.y) : (axis == 1 ? vec3(d.x, d.z, o.z) : vec3(d.y, d.x, o.x));
-    float angle = 0.5 * atan(2.0 * m.z, m.x - m.y + 1e-20);
-    return angle < 0.0 ? angle + 3.14159265 : angle;
+    vec2 doubled = vec2(m.x - m.y, 2.0 * m.z);    // |.| (cos 2a, sin 2a): the half angle without atan
+    vec2 half_angle = vec2(doubled.y, length(doubled) - doubled.x);    // 2 |.| sin a (cos a, sin a)
+    float len = length(half_angle);
+    return len > 1e-12 ? half_angle / len : vec2(1.0, 0.0);
+}
+#else
+// the ring direction N x Y = (-N.z, N.x) in the Y projection's (x, z) plane (not normalized), pulled
+// towards s where N is within RING_FALLBACK (in |N.x| + |N.z|) of vertical (a flat top)
+vec2 stroke_direction(int axis) {
+    vec2 d = vec2(-mapN.z, mapN.x);
+    return d + vec2(max(RING_FALLBACK - abs(d.x) - abs(d.y), 0.0), 0.0);
 }
 #endif
 
+// the MAPPING_TURNS directions (cos, sin)(2 pi k / MAPPING_TURNS): a table, not two trigonometric calls
+const vec2 TURNS[32] = vec2[32](
+    vec2(1.0000000, 0.0000000), vec2(0.9807853, 0.1950903), vec2(0.9238795, 0.3826834), vec2(0.8314696, 0.5555702),
+    vec2(0.7071068, 0.7071068), vec2(0.5555702, 0.8314696), vec2(0.3826834, 0.9238795), vec2(0.1950903, 0.9807853),
+    vec2(0.0000000, 1.0000000), vec2(-0.1950903, 0.9807853), vec2(-0.3826834, 0.9238795), vec2(-0.5555702, 0.8314696),
+    vec2(-0.7071068, 0.7071068), vec2(-0.8314696, 0.5555702), vec2(-0.9238795, 0.3826834), vec2(-0.9807853, 0.1950903),
+    vec2(-1.0000000, 0.0000000), vec2(-0.9807853, -0.1950903), vec2(-0.9238795, -0.3826834), vec2(-0.8314696, -0.5555702),
+    vec2(-0.7071068, -0.7071068), vec2(-0.5555702, -0.8314696), vec2(-0.3826834, -0.9238795), vec2(-0.1950903, -0.9807853),
+    vec2(-0.0000000, -1.0000000), vec2(0.1950903, -0.9807853), vec2(0.3826834, -0.9238795), vec2(0.5555702, -0.8314696),
+    vec2(0.7071068, -0.7071068), vec2(0.8314696, -0.5555702), vec2(0.9238795, -0.3826834), vec2(0.9807853, -0.1950903));
+
+// ``u`` (a unit vector) turned to one of MAPPING_TURNS fixed directions around the circle, the one
+// before or after it at random (``h`` in [0, 1): stochastic rounding of its angle)
+#ifdef DIRECTION_SURFACE
+vec2 rounded_direction(vec2 u, float h) {
+    float turn = floor(atan(u.y, u.x) * (MAPPING_TURNS / 6.2831853) + h);
+    return TURNS[int(mod(turn, MAPPING_TURNS))];
+}
+#else
+// through the diamond angle (|x| + |y| = 1 parametrises the circle monotonically: no trigonometry; any
+// length of ``u`` will do); steps of 7 to 14 degrees
+vec2 rounded_direction(vec2 u, float h) {
+    float diamond = u.y / (abs(u.x) + abs(u.y) + 1e-20);                  // in [-1, 1]
+    float angle = u.x >= 0.0 ? diamond : 2.0 - diamond;                   // in [-1, 3)
+    angle = floor(angle * (MAPPING_TURNS / 4.0) + h) * (4.0 / MAPPING_TURNS);
+    vec2 v = angle <= 1.0 ? vec2(1.0 - abs(angle), angle) : vec2(abs(angle - 2.0) - 1.0, 2.0 - angle);
+    return v * inversesqrt(dot(v, v));
+}
+#endif
+
+// atlas coordinates of projection ``axis``
+vec2 projection_uv(int axis) {
+    vec2 st = plane_st(mapP, axis);
+#ifdef DIRECTION_SURFACE
+    bool turned = true;
+#else
+    bool turned = axis == 1 && uMappingTurn > 0.5;
+#endif
+    if (turned) {
+        // a rigid rotation taking the stroke direction onto s, its angle rounded stochastically per cell
+        vec2 q = rounded_direction(stroke_direction(axis), mapCellHash.z);
+        st = mat2(q.x, -q.y, q.y, q.x) * st;      // rotation by -angle(q)
+    }
+    return st_to_uv(st);
+}
+
 // the chosen projection's atlas coordinates (also the G-buffer's uv)
 vec2 mapping_uv() {
-    vec2 st = plane_st(mapP, mapAxis);
-#ifdef DIRECTION_SURFACE
-    float turn = floor(field_angle(mapAxis) / (3.14159265 / MAPPING_TURNS) + mapCellHash.z);
-    float angle = turn * (3.14159265 / MAPPING_TURNS);
-    float c = cos(angle), s = sin(angle);
-    st = mat2(c, -s, s, c) * st;         // rotation by -angle: the field's direction onto s
-#endif
-    return st_to_uv(st);
+    return projection_uv(mapAxis);
 }
 
 #ifdef MODE_ARRAY
