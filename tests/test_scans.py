@@ -157,8 +157,9 @@ def _uneven_set(sets):
 
 def test_levelling_removes_a_density_gradient_and_keeps_targets_nesting_and_strokes(sets):
     tiles = _uneven_set(sets)
-    plain, _ = import_tones(tiles, tones=5, size=256, level=False)
+    plain, plain_report = import_tones(tiles, tones=5, size=256, level=False)
     levelled, report = import_tones(tiles, tones=5, size=256)
+    assert all(t["level"] is None for t in plain_report["tones"])
     worst = lambda a: max(np.abs(tile_gradient(t)).max() for t in a.levels[0])   # noqa: E731
     assert worst(plain) > 0.06 and worst(levelled) <= 0.02
     assert all(t["level"]["gradient_after"] < t["level"]["gradient_before"] for t in report["tones"][1:])

@@ -134,7 +134,7 @@ def _levelled(tile, target, sigma, s, ceiling):
     """:func:`.level.level_tone` from the calibration's blur up: where the curve leaves a gradient across
     the tile above ``LEVEL_GRADIENT`` (binary or solid ink has no greys to move) the next pre-blur of
     ``BLURS`` is tried, and taken only where it halves that gradient (strokes stay sharp where a blur
-    would not help). Returns (tile, info, blur)."""
+    would not help; the first that does not ends the search). Returns (tile, info, blur)."""
     from .level import LEVEL_GRADIENT, level_tone
 
     best = None
@@ -144,9 +144,10 @@ def _levelled(tile, target, sigma, s, ceiling):
             s = _bisect(lambda p, src=src: darkness(levels_curve(src, p) if ceiling is None
                                                     else np.minimum(levels_curve(src, p), ceiling)), target)
         out, info = level_tone(src, target, s=s, ceiling=ceiling)
-        if best is None or info["gradient_after"] < best[1]["gradient_after"] / 2:
-            best = (out, info, float(blur))      # a blur is taken only where it unlocks the curve
-        if best[1]["gradient_after"] <= LEVEL_GRADIENT:
+        if best is not None and info["gradient_after"] >= best[1]["gradient_after"] / 2:
+            break                                # a blur that does not unlock the curve: none will
+        best = (out, info, float(blur))
+        if info["gradient_after"] <= LEVEL_GRADIENT:
             break
     return best
 

@@ -62,17 +62,17 @@ def local_darkness(tile: np.ndarray, *, sigma: float = LEVEL_SIGMA) -> np.ndarra
 
 
 def _curve(f: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """:func:`.calibrate.levels_curve` with a per-pixel parameter ``s``."""
+    """:func:`.calibrate.levels_curve` with a per-pixel parameter ``s``: ``(f − max(s, 0)) / (1 − |s|)``."""
     s = np.clip(s, -0.999, 0.999)
-    thin = f / (1.0 + np.minimum(s, 0.0))
-    thick = (f - np.maximum(s, 0.0)) / (1.0 - np.maximum(s, 0.0))
-    return np.clip(np.where(s < 0.0, thin, thick), 0.0, 1.0)
+    out = f - np.maximum(s, 0.0)
+    out /= 1.0 - np.abs(s)
+    return np.clip(out, 0.0, 1.0, out=out)
 
 
 def _offset(composite, field: np.ndarray, target: float) -> np.ndarray:
     """``field + c`` with the constant ``c`` (bisection) that puts the mean darkness on ``target``."""
     lo, hi = -2.0, 2.0
-    for _ in range(40):
+    for _ in range(26):                  # 4 / 2**26: far below one code value of darkness
         mid = 0.5 * (lo + hi)
         if 1.0 - composite(field + mid).mean() < target:
             lo = mid

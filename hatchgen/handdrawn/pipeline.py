@@ -179,12 +179,13 @@ def joint_seam_fix(calibrated, curves, targets, nested: bool, level: bool = Fals
     stroke break at the wrap back (:func:`stack_score` above 1).
 
     One cut keeps the pixelwise order of the tones; the stack is then calibrated again (means back on
-    target). A few cut widths are tried; the one with the lowest :func:`stack_score` wins (ties: the
-    first). ``cuts``: each tone's earlier cuts (measured with the new ones).
+    target). A few cut widths are tried, each judged with one curve per tone (levelling every candidate
+    cost 10× more on a 1024² raw scan); the one with the lowest :func:`stack_score` wins (ties: the
+    first) and is then levelled (``level``). ``cuts``: each tone's earlier cuts (measured with the new ones).
     Returns (tiles, curves, whether a cut was made, the shared cuts).
     """
     side = calibrated[0].shape[0]
-    best = (stack_score(calibrated, cuts), calibrated, curves, False, [])
+    best = (stack_score(calibrated, cuts), calibrated, curves, False, [], None)
     bands = sorted({min(48, max(8, side // 8)), min(max(8, side // 6), side // 4), side // 4})
     for band, feather in [(b, None) for b in bands] + [(b, b / 2 - 1) for b in bands]:
         if best[0] <= 1.0 and feather is not None:
@@ -192,11 +193,13 @@ def joint_seam_fix(calibrated, curves, targets, nested: bool, level: bool = Fals
         cand_cuts = []
         stack = make_tileable(np.stack(calibrated), band=band, feather=feather, cuts=cand_cuts,
                               above=SEAM_FIX_ABOVE)
-        cand, cand_curves = calibrate_all(list(stack), targets, nested, level)
+        cand, cand_curves = calibrate_all(list(stack), targets, nested)
         worst = stack_score(cand, cuts, cand_cuts)
         if worst < best[0] - 1e-9:
-            best = (worst, cand, cand_curves, True, cand_cuts)
-    _, out, out_curves, joint, cuts = best
+            best = (worst, cand, cand_curves, True, cand_cuts, stack)
+    _, out, out_curves, joint, cuts, stack = best
+    if joint and level:
+        out, out_curves = calibrate_all(list(stack), targets, nested, level)
     if joint:
         for c, c0 in zip(out_curves, curves):
             c["darkness_before"] = c0["darkness_before"]
