@@ -2,12 +2,15 @@
 
 Meshes (renderer.meshes.shapes): the reference sphere, the sphere with uv x 0.05 / x 20 / stretched /
 a colour-texture-style atlas, the displaced blob and the torus knot (no uv), and the uv-mapped teapot.
-Mappings: the default (object space), ``direction = "surface"``, and ``mapping = "uv"`` (the mesh's
-uv; the box projection for meshes without uv). Default settings at ``--size`` (768²) for scale and
-seams (renderer.measure.stroke_metrics); the tone-curve scene (renderer.measure.compare.tone_scene,
-512²) for the tone curves; 24-frame turntables at 512² for the flicker
-(renderer.measure.turntable.flicker). Writes ``bench/results/anymesh_<date>.md`` and ``.csv``
-with the date, the GL_RENDERER string and the CPU name.
+Mappings: the default (object space, strokes along the height level sets), the same with
+``stroke_orientation = "axes"`` (the earlier default: each projection's own axes), ``direction =
+"surface"``, and ``mapping = "uv"`` (the mesh's uv; the box projection for meshes without uv); for
+the flicker also the stroke-free Phong render (``shader = "basic"``: how much of the flicker is the
+geometry moving). Default settings at ``--size`` (768²) for scale and seams
+(renderer.measure.stroke_metrics); the tone-curve scene (renderer.measure.compare.tone_scene, 512²) for
+the tone curves; 24-frame turntables at 512² for the plain flicker (renderer.measure.turntable.flicker)
+and the motion-compensated one (renderer.measure.crawl.compensated_flicker). Writes
+``bench/results/anymesh_<date>.md`` and ``.csv`` with the date, the GL_RENDERER string and the CPU name.
 
     python bench/bench_anymesh.py [--size 768] [--no-flicker] [--out bench/results]
 """
@@ -23,7 +26,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from hatchgen.benchkit import cpu_name  # noqa: E402
 
-MAPPINGS = {"object (default)": {}, "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
+MAPPINGS = {"object (default)": {}, "object, axes (before)": {"stroke_orientation": "axes"},
+            "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
+PHONG = "phong (no strokes)"
 
 
 def test_meshes() -> dict:
@@ -36,13 +41,23 @@ def test_meshes() -> dict:
             "teapot": load_mesh("teapot", tessellation=12)}
 
 
+def turntable_flicker(renderer, mesh, style: dict, *, frames: int) -> dict:
+    """Plain and motion-compensated flicker of a ``frames``-frame turntable at 512²."""
+    from renderer.measure.crawl import compensated_flicker, turntable_geometry
+    from renderer.measure.turntable import flicker
+    from renderer.scene import parse_scene
+
+    turn = parse_scene({"output": {"size": [512, 512]}, "style": style})
+    images, positions, masks, vps = zip(*turntable_geometry(renderer, turn, frames=frames, mesh=mesh))
+    return {"flicker": flicker(list(images)), "compensated": compensated_flicker(images, positions, masks, vps)}
+
+
 def measure(renderer, mesh, style: dict, *, size: int, flicker_frames: int) -> dict:
     from hatchgen.pixels import brightness
     from hatchgen.presets import load_atlas
     from renderer.measure import stroke_metrics as sm
     from renderer.measure import tonecurve as tc
     from renderer.measure.compare import tone_scene
-    from renderer.measure.turntable import flicker, render_turntable
     from renderer.scene import parse_scene
 
     s = parse_scene({"output": {"size": [size, size]}, "style": style})
@@ -57,10 +72,10 @@ def measure(renderer, mesh, style: dict, *, size: int, flicker_frames: int) -> d
     window = tc.stroke_window(atlas.levels[0], atlas.darkness()[:, 0], gt["uv"], gt["mask"])
     curve = tc.tone_curve(gt["lighting"], brightness(renderer.render(ts, mesh=mesh)), gt["mask"], window=window)
     row = {"width_px": scale["width"], "period_px": scale["period"], "seam_share": seam["seam_share"],
-           "spearman": curve["spearman"], "reversal": curve["reversal"], "flicker": float("nan")}
+           "spearman": curve["spearman"], "reversal": curve["reversal"], "flicker": float("nan"),
+           "compensated": float("nan")}
     if flicker_frames:
-        turn = parse_scene({"output": {"size": [512, 512]}, "style": style})
-        row["flicker"] = flicker(render_turntable(renderer, turn, frames=flicker_frames, mesh=mesh))
+        row.update(turntable_flicker(renderer, mesh, style, frames=flicker_frames))
     return row
 
 
@@ -72,22 +87,27 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     from renderer.gpu.pipeline import Renderer
 
-    renderer = Renderer()
-    gl = renderer.ctx.info["GL_RENDERER"]
+    from renderer.scene.shaders import SHADER
+
     rows = []
-    meshes = test_meshes()
-    for name, mesh in meshes.items():
-        for mapping, style in MAPPINGS.items():
-            if mapping == "surface" and name.startswith("sphere "):
-                continue   # the sphere variants differ only in uv: surface equals the reference sphere's
-            flick = args.flicker_frames if name in ("blob (no uv)", "torus knot (no uv)", "teapot") else 0
-            row = {"mesh": name, "mapping": mapping, **measure(renderer, mesh, style, size=args.size,
-                                                               flicker_frames=flick)}
-            rows.append(row)
-            print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
-                  file=sys.stderr, flush=True)
-    renderer.release()
-    ref = {r["mapping"]: r for r in rows if r["mesh"] == "reference sphere"}
+    with Renderer() as renderer:
+        gl = renderer.ctx.info["GL_RENDERER"]
+        for name, mesh in test_meshes().items():
+            variant = name.startswith("sphere ")   # the sphere variants differ only in uv
+            for mapping, style in MAPPINGS.items():
+                if variant and mapping in ("surface", "object, axes (before)"):
+                    continue
+                row = {"mesh": name, "mapping": mapping, **measure(renderer, mesh, style, size=args.size,
+                                                                   flicker_frames=args.flicker_frames)}
+                rows.append(row)
+                print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
+                      file=sys.stderr, flush=True)
+            if args.flicker_frames and not variant:
+                nan = float("nan")
+                rows.append({"mesh": name, "mapping": PHONG, "width_px": nan, "period_px": nan, "seam_share": nan,
+                             "spearman": nan, "reversal": nan,
+                             **turntable_flicker(renderer, mesh, {"shader": SHADER.basic}, frames=args.flicker_frames)})
+    ref = {r["mapping"]: r for r in rows if r["mesh"] == "reference sphere" and r["mapping"] != PHONG}
     for r in rows:
         base = ref.get(r["mapping"], ref["object (default)"])
         r["width_vs_ref"] = r["width_px"] / base["width_px"]
@@ -108,15 +128,19 @@ def main(argv=None) -> int:
     lines = [f"# Issue 16: stroke scale, seams, tone and flicker per mesh and mapping, {date}", "",
              f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
              f"- scale and seams: default settings at {args.size}² (renderer.measure.stroke_metrics); tone: the "
-             "tone-curve scene at 512²; flicker: 24-frame turntable at 512²; ratios against the reference "
-             "sphere in the same mapping", "",
+             f"tone-curve scene at 512²; flicker: {args.flicker_frames}-frame turntable at 512², plain "
+             "(renderer.measure.turntable.flicker) and motion-compensated (renderer.measure.crawl); ratios "
+             "against the reference sphere in the same mapping", "",
              "| mesh | mapping | stroke width px | × ref | ink-run period px | × ref | seam share % | Spearman "
-             "| largest reversal | flicker |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "| largest reversal | flicker | compensated flicker |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def cell(v, fmt):
+        return "" if v != v else format(v, fmt)
+
     for r in rows:
-        flick = "" if r["flicker"] != r["flicker"] else f"{r['flicker']:.4f}"
-        lines.append(f"| {r['mesh']} | {r['mapping']} | {r['width_px']:.2f} | {r['width_vs_ref']:.2f} | "
-                     f"{r['period_px']:.2f} | {r['period_vs_ref']:.2f} | {100 * r['seam_share']:.2f} | "
-                     f"{r['spearman']:.4f} | {r['reversal']:.4f} | {flick} |")
+        lines.append(f"| {r['mesh']} | {r['mapping']} | {cell(r['width_px'], '.2f')} | {cell(r['width_vs_ref'], '.2f')} | "
+                     f"{cell(r['period_px'], '.2f')} | {cell(r['period_vs_ref'], '.2f')} | "
+                     f"{cell(100 * r['seam_share'], '.2f')} | {cell(r['spearman'], '.4f')} | "
+                     f"{cell(r['reversal'], '.4f')} | {cell(r['flicker'], '.4f')} | {cell(r['compensated'], '.4f')} |")
     atomic_write_bytes(out / f"anymesh_{date}.md", ("\n".join(lines) + "\n").encode())
     print(f"wrote {out / f'anymesh_{date}.md'} and .csv")
     return 0

@@ -149,6 +149,7 @@ def test_stroke_density_sets_the_world_scale(renderer, gl_ctx, reference):
     ({"mapping": "planar"}, r"\[style\].mapping: 'planar'"),
     ({"stroke_density": 0.0}, r"\[style\].stroke_density"),
     ({"stroke_density": "dense"}, r"\[style\].stroke_density"),
+    ({"stroke_orientation": "rings"}, r"\[style\].stroke_orientation: 'rings'"),
 ])
 def test_bad_mapping_keys_are_named(style, message):
     with pytest.raises(InputError, match=message):
@@ -203,6 +204,8 @@ def test_side_strokes_run_along_the_height_level_sets(renderer, gl_ctx, referenc
     """Seen from the side, the default cross-hatching runs horizontally (the level sets of y: X|Z borders continue)."""
     hatch, _ = _doubled_angle_of_strokes(renderer, parse_scene(SIDE_VIEW), reference)
     assert np.median(hatch[:, 0]) > 0.6                 # (1, 0): horizontal; vertical strokes give -1
+    axes = parse_scene({**SIDE_VIEW, "style": {"stroke_orientation": "axes"}})   # the earlier default
+    assert np.median(_doubled_angle_of_strokes(renderer, axes, reference)[0][:, 0]) < -0.6
 
 
 def test_bricks_keep_their_drawn_orientation(renderer, gl_ctx, reference):

@@ -331,7 +331,8 @@ class Renderer:
 
         Returns ``position`` (H,W,3) world, ``normal`` (H,W,3) the final unit N (flipped toward the
         viewer), ``uv`` (H,W,2) = mesh uv x ``[style].uv_scale``, ``lighting`` and ``spec`` (H,W)
-        float32 (per fragment, with highlights), ``mask`` (H,W) bool, plus ``eye`` and ``light`` (vec4).
+        float32 (per fragment, with highlights), ``mask`` (H,W) bool, plus ``eye``, ``light`` (vec4) and
+        ``view_projection`` (4x4, clip = M [X, 1]: the framed camera the frame was drawn with).
         """
         import moderngl
 
@@ -350,7 +351,7 @@ class Renderer:
         return {"position": planes[0][..., :3].copy(), "mask": planes[0][..., 3] > 0.5,
                 "normal": planes[1][..., :3].copy(), "uv": planes[2][..., :2].copy(),
                 "lighting": planes[2][..., 2].copy(), "spec": planes[2][..., 3].copy(),
-                "eye": setup["eye"], "light": setup["light"]}
+                "eye": setup["eye"], "light": setup["light"], "view_projection": setup["view_projection"]}
 
     def make_current(self) -> None:
         """Make this renderer's context current (another context, e.g. a second renderer's, may have been)."""

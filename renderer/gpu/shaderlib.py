@@ -43,6 +43,7 @@ FEATURES = {
     # beyond the seed
     "MODE_THRESHOLD": ("shader", "pen-and-ink: one threshold texture (tone at which each texel inks), AA smoothstep"),
     "DIRECTION_SURFACE": ("shader", "pen-and-ink: atlas lookup rotated per fragment to follow the mesh's direction field"),
+    "MAPPING_AXES": ("shader", "pen-and-ink, mapping object: strokes along each projection's own axes ([style].stroke_orientation = axes)"),
     "MAPPING_OBJECT": ("shader", "pen-and-ink: atlas projected along the object axis the normal faces most, at [style].stroke_density, strokes along the height level sets (one fetch)"),
     "DIRECTION_SCREEN": ("shader", "pen-and-ink: atlas looked up in screen space (fixed stroke direction on the page)"),
     "OUTLINE_SCREEN": ("state", "second pass: edges from depth and normal discontinuities of a G-buffer-lite target"),

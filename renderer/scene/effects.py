@@ -76,6 +76,8 @@ def effects(scene) -> frozenset:
             out.add(f"DIRECTION_{st.direction.upper()}")
         if st.mode != "seed" and st.mapping == "object" and st.direction != "screen":
             out.add("MAPPING_OBJECT")
+            if st.stroke_orientation == "axes" and st.direction != "surface":
+                out.add("MAPPING_AXES")
     if st.paper_texture == "grain":
         out.add("PAPER_GRAIN")
     if scene.parts:

@@ -25,7 +25,7 @@ from renderer.meshes.formats import BUILTIN_MESHES, MESH
 from renderer.scene.schema import key, keys_of
 from renderer.scene.shaders import REGISTRY, SHADER, SHADER_NAMES
 
-__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "MAPPINGS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
+__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "MAPPINGS", "STROKE_ORIENTATIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
            "LIGHTING", "FILTERS", "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection",
            "MaterialSection", "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection",
            "OutputSection", "SECTIONS", "MATERIAL_KEYS", "PARSE_ORDER", "AA_METHODS", "AA_EDGE_SHADERS", "NORMAL_SOURCES"]
@@ -36,6 +36,7 @@ MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: the mapping's axes, the mesh's field, the page
 MAPPINGS = ("object", "uv")                         # atlas coordinates: object-space projections, the mesh's uv
+STROKE_ORIENTATIONS = ("level", "axes")             # mapping object: height level sets (rings on tops), projection axes
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
 NORMAL_SOURCES = ("file", "computed")             # [mesh].normals: the file's where it has them / always computed
@@ -122,6 +123,9 @@ class StyleSection:
                        "faces most, at stroke_density) or uv (the mesh's uv x uv_scale)", choices=MAPPINGS)
     stroke_density: float = key("number", 2.0, "mapping object: atlas tiles per unit length (the mesh fits a unit "
                                 "sphere)", lo=1e-3, hi=1e4)
+    stroke_orientation: str = key("choice", "level", "mapping object, diagonal hatch styles: strokes along the "
+                                  "level sets of the height (rings on tops: projections meet without seams) or "
+                                  "along each projection's axes (the earlier default)", choices=STROKE_ORIENTATIONS)
     uv_scale: tuple = key("uv", (1.0, 1.0), "mapping uv: atlas repeats per uv unit: a number or [u, v]", lo=1e-6,
                           hi=1e6, first=True)
     ink: tuple = key("vector", (0.0, 0.0, 0.0), "ink colour", **_UNIT)

@@ -16,6 +16,8 @@
 // (st_to_uv) puts the atlas's diagonal first hatch on s. uMappingTurn = 0 (an atlas whose style is not
 // in hatchgen.names.DIAGONAL_HATCH_STYLES: bricks, stipple, hand-drawn sets): the atlas keeps its drawn
 // orientation, u along s and v along t (upright on the sides), and the Y projection is not rotated.
+// MAPPING_AXES ([style].stroke_orientation = "axes", the earlier default): planes (y, z), (x, z), (y, x)
+// unrotated: upright strokes on the sides, along x on tops; X|Y borders continue, Y|Z cross at 90 degrees.
 //
 // One fetch per fragment (on llvmpipe a second trilinear fetch costs ~0.3x Phong, and a branch skipping
 // it where its weight is 0 saves nothing): each fragment takes the projection its normal faces most, the
@@ -24,8 +26,9 @@
 // The fetches use the implicit derivatives (textureLod or textureGrad cost ~0.2x Phong more on
 // llvmpipe): a pixel quad straddling a rotation step takes a coarser mip level at that one quad.
 // With DIRECTION_SURFACE every projection (planes (y, z), (x, z), (y, x)) is rotated so the strokes
-// follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in uniform
-// stochastic turns (atan and a table of directions).
+// follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in 16
+// uniform orientations, rounded stochastically per cell (a polynomial angle and Taylor series instead of
+// atan, cos and sin: 0.07-0.1x Phong cheaper on llvmpipe).
 uniform float uStrokeDensity;
 uniform float uMappingTurn;
 #define MAPPING_JITTER 0.2
@@ -43,8 +46,8 @@ vec3 mapCellHash;   // per-cell random numbers in [0, 1)
 
 // plane coordinates (s, t) of projection 0 (X), 1 (Y), 2 (Z): the first hatch runs along s
 vec2 plane_st(vec3 p, int axis) {
-#ifdef DIRECTION_SURFACE
-    return axis == 0 ? p.yz : (axis == 1 ? p.xz : p.yx);     // the field turns them anyway
+#if defined DIRECTION_SURFACE || defined MAPPING_AXES
+    return axis == 0 ? p.yz : (axis == 1 ? p.xz : p.yx);     // surface: the field turns them anyway
 #else
     return axis == 0 ? p.zy : (axis == 1 ? p.xz : p.xy);
 #endif
@@ -71,15 +74,12 @@ void set_mapping(vec3 P, vec3 N) {
 }
 
 #ifdef DIRECTION_SURFACE
-// the field's direction in projection ``axis``'s (s, t) plane: (cos a, sin a), a in [0, pi)
+// the field in projection ``axis``'s (s, t) plane as its doubled-angle vector |.| (cos 2a, sin 2a)
 vec2 stroke_direction(int axis) {
     vec3 d = vFieldDiagonal, o = vFieldOffDiagonal;
     // (M_ss, M_tt, M_st) of the tensor in the projection's (s, t) axes
     vec3 m = axis == 0 ? vec3(d.y, d.z, o.y) : (axis == 1 ? vec3(d.x, d.z, o.z) : vec3(d.y, d.x, o.x));
-    vec2 doubled = vec2(m.x - m.y, 2.0 * m.z);    // |.| (cos 2a, sin 2a): the half angle without atan
-    vec2 half_angle = vec2(doubled.y, length(doubled) - doubled.x);    // 2 |.| sin a (cos a, sin a)
-    float len = length(half_angle);
-    return len > 1e-12 ? half_angle / len : vec2(1.0, 0.0);
+    return vec2(m.x - m.y, 2.0 * m.z);
 }
 #else
 // the ring direction N x Y = (-N.z, N.x) in the Y projection's (x, z) plane (not normalized), pulled
@@ -90,23 +90,25 @@ vec2 stroke_direction(int axis) {
 }
 #endif
 
-// the MAPPING_TURNS directions (cos, sin)(2 pi k / MAPPING_TURNS): a table, not two trigonometric calls
-const vec2 TURNS[32] = vec2[32](
-    vec2(1.0000000, 0.0000000), vec2(0.9807853, 0.1950903), vec2(0.9238795, 0.3826834), vec2(0.8314696, 0.5555702),
-    vec2(0.7071068, 0.7071068), vec2(0.5555702, 0.8314696), vec2(0.3826834, 0.9238795), vec2(0.1950903, 0.9807853),
-    vec2(0.0000000, 1.0000000), vec2(-0.1950903, 0.9807853), vec2(-0.3826834, 0.9238795), vec2(-0.5555702, 0.8314696),
-    vec2(-0.7071068, 0.7071068), vec2(-0.8314696, 0.5555702), vec2(-0.9238795, 0.3826834), vec2(-0.9807853, 0.1950903),
-    vec2(-1.0000000, 0.0000000), vec2(-0.9807853, -0.1950903), vec2(-0.9238795, -0.3826834), vec2(-0.8314696, -0.5555702),
-    vec2(-0.7071068, -0.7071068), vec2(-0.5555702, -0.8314696), vec2(-0.3826834, -0.9238795), vec2(-0.1950903, -0.9807853),
-    vec2(-0.0000000, -1.0000000), vec2(0.1950903, -0.9807853), vec2(0.3826834, -0.9238795), vec2(0.5555702, -0.8314696),
-    vec2(0.7071068, -0.7071068), vec2(0.8314696, -0.5555702), vec2(0.9238795, -0.3826834), vec2(0.9807853, -0.1950903));
-
-// ``u`` (a unit vector) turned to one of MAPPING_TURNS fixed directions around the circle, the one
-// before or after it at random (``h`` in [0, 1): stochastic rounding of its angle)
 #ifdef DIRECTION_SURFACE
-vec2 rounded_direction(vec2 u, float h) {
-    float turn = floor(atan(u.y, u.x) * (MAPPING_TURNS / 6.2831853) + h);
-    return TURNS[int(mod(turn, MAPPING_TURNS))];
+// ``doubled`` (a doubled-angle vector, any length) turned to one of MAPPING_TURNS / 2 fixed orientations,
+// the one before or after it at random (``h`` in [0, 1): stochastic rounding of its angle, taken in
+// [0, pi)). The angle to 0.004 rad (x + 0.273 x (1 - x) on the octant, x = min/max: cheaper than atan on
+// llvmpipe) picks the turn; its direction is computed from the turn alone (so every fragment of a cell
+// gets the same rigid rotation): cos and sin of a quarter of it by their Taylor series, doubled twice.
+vec2 rounded_direction(vec2 doubled, float h) {
+    vec2 m = abs(doubled);
+    float x = min(m.x, m.y) / max(max(m.x, m.y), 1e-20);
+    float angle = x * (0.7853982 + 0.273 * (1.0 - x));
+    angle = m.y > m.x ? 1.5707963 - angle : angle;
+    angle = doubled.x < 0.0 ? 3.1415927 - angle : angle;
+    angle = doubled.y < 0.0 ? 6.2831853 - angle : angle;          // 2a in [0, 2 pi)
+    float quarter = floor(angle * (MAPPING_TURNS / 12.5663706) + h) * (6.2831853 / MAPPING_TURNS) * 0.25;
+    float q2 = quarter * quarter;      // quarter in [0, pi / 4]
+    float c = 1.0 - q2 * (0.5 - q2 * (1.0 / 24.0 - q2 * (1.0 / 720.0 - q2 * (1.0 / 40320.0))));
+    float s = quarter * (1.0 - q2 * (1.0 / 6.0 - q2 * (1.0 / 120.0 - q2 * (1.0 / 5040.0))));
+    vec2 d = vec2(c * c - s * s, 2.0 * c * s);               // the half angle
+    return vec2(d.x * d.x - d.y * d.y, 2.0 * d.x * d.y);
 }
 #else
 // through the diamond angle (|x| + |y| = 1 parametrises the circle monotonically: no trigonometry; any
@@ -125,6 +127,8 @@ vec2 projection_uv(int axis) {
     vec2 st = plane_st(mapP, axis);
 #ifdef DIRECTION_SURFACE
     bool turned = true;
+#elif defined MAPPING_AXES
+    bool turned = false;
 #else
     bool turned = axis == 1 && uMappingTurn > 0.5;
 #endif

@@ -1,0 +1,59 @@
+"""Motion-compensated turntable flicker (renderer.measure.crawl): the object's motion taken out, crawl left."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from renderer.measure import crawl
+from renderer.measure.turntable import flicker
+from renderer.meshes.shapes import blob
+from renderer.scene import parse_scene
+from renderer.scene.shaders import SHADER
+
+
+@pytest.fixture(scope="module")
+def bumpy():
+    return blob(4)
+
+
+def turntable(renderer, mesh, frames=4, **style):
+    scene = parse_scene({"output": {"size": [256, 256]}, "style": style})
+    data = list(crawl.turntable_geometry(renderer, scene, frames=frames, degrees=60.0, mesh=mesh))
+    images, positions, masks, vps = (list(x) for x in zip(*data))
+    return flicker(images), crawl.compensated_flicker(images, positions, masks, vps)
+
+
+def test_positions_project_onto_their_own_pixels(renderer, gl_ctx, bumpy):
+    g = renderer.gbuffer(parse_scene({"output": {"size": [192, 128]}}), mesh=bumpy)
+    coords = crawl.project(g["position"], g["view_projection"], (192, 128))
+    ys, xs = np.nonzero(g["mask"])
+    assert np.abs(coords[ys, xs] - np.stack([xs, ys], -1)).max() < 0.01
+
+
+def test_motion_is_taken_out(renderer, gl_ctx, bumpy):
+    """Diffuse Phong turning on a turntable: the plain flicker sees the motion, the compensated one nothing."""
+    plain, compensated = turntable(renderer, bumpy, shader=SHADER.basic, highlights=False)
+    assert plain > 0.01 and compensated < 0.05 * plain, (plain, compensated)
+
+
+def test_crawling_strokes_are_seen(renderer, gl_ctx, bumpy):
+    """Strokes fixed on the screen (direction = screen) slide over the turning surface: the compensated
+    flicker is several times that of the object-space default, while the plain flicker is about the same."""
+    plain_obj, crawl_obj = turntable(renderer, bumpy)
+    plain_scr, crawl_scr = turntable(renderer, bumpy, direction="screen")
+    assert crawl_scr > 3 * crawl_obj, (crawl_scr, crawl_obj)
+    assert plain_scr < 1.5 * plain_obj, (plain_scr, plain_obj)
+
+
+def test_pixels_hidden_in_one_frame_do_not_count():
+    """A point of frame b that frame a saw behind something else (another position there) is not compared."""
+    h = w = 8
+    ys, xs = np.mgrid[0:h, 0:w]
+    pos = np.stack([(xs + 0.5) / w * 2 - 1, 1 - (ys + 0.5) / h * 2, np.zeros((h, w))], -1)
+    other = pos.copy()
+    other[:, :4, 2] = 5.0                       # frame a sees another surface on the left half
+    mask = np.ones((h, w), bool)
+    seen = crawl.visible_in_both(crawl.project(pos, np.eye(4), (w, h)), pos, mask, other, mask)
+    assert not seen[:, :4].any() and seen[:, 4:].all()
+    d = crawl.pair_difference(np.zeros((h, w)), np.ones((h, w)), other, mask, pos, mask, np.eye(4), window=4)
+    assert d["blocks"] == 2 and d["difference"] == 1.0    # the right half only: those blocks differ by 1
