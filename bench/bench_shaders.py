@@ -2,7 +2,9 @@
 
 Each frame is bounded by ``ctx.finish()``; medians of ``--frames`` frames after
 warm-up; readback (glReadPixels of the resolved frame) timed separately; both by
-:mod:`renderer.bench.timing`, the timing helper ``hatchrender bench`` uses.
+:mod:`renderer.bench.timing`, the timing helper ``hatchrender bench`` uses. Beside the wall clock,
+the process CPU time of each frame (llvmpipe's threads included), which other processes on a busy
+machine disturb less.
 Writes ``bench/results/shaders_<date>.md`` and ``.csv`` with the date, the
 GL_RENDERER string and the CPU name, and prints the pen-and-ink / Phong ratio.
 
@@ -14,7 +16,9 @@ import argparse
 import csv
 import datetime as dt
 import io
+import statistics
 import sys
+import time
 from pathlib import Path
 
 from hatchgen.benchkit import cpu_name
@@ -43,12 +47,24 @@ CONFIGS = [
     ("penink mapping uv (the old default; the box projection is uv too) highlights", SHADER.penink, {"mapping": "uv"}),
     ("penink mapping uv", SHADER.penink, {"mapping": "uv", "highlights": False}),
     ("penink mapping object + direction surface highlights", SHADER.penink, {"direction": "surface"}),
+    ("penink mapping object, stroke_orientation axes (the earlier default) highlights", SHADER.penink,
+     {"stroke_orientation": "axes"}),
     ("penink mapping uv + direction surface", SHADER.penink, {"mapping": "uv", "direction": "surface", "highlights": False}),
     ("penink array direction screen", SHADER.penink, {"highlights": False, "direction": "screen"}),
     ("penink array paper grain", SHADER.penink, {"highlights": False, "paper_texture": "grain"}),
     ("penink multi-atlas parts", SHADER.penink, {"highlights": False},
      {"parts": {"lid": {"atlas": PRESET.stipple}, "spout": {"atlas": PRESET.bricks}, "handle": {"atlas": PRESET.bricks}}}),
 ]
+
+
+def with_cpu_time(fn, samples: list):
+    """``fn`` (a :func:`renderer.bench.timing.gl_frame` callable) that also appends its process CPU ms to ``samples``."""
+    def timed():
+        c0 = time.process_time()
+        out = fn()
+        samples.append((time.process_time() - c0) * 1e3)
+        return out
+    return timed
 
 
 def main(argv=None) -> int:
@@ -78,15 +94,20 @@ def main(argv=None) -> int:
                 data["style"].update(shader=shader, **extra)
                 data.update(*more)
                 scenes.append(parse_scene(data))
-            times = time_frames([gl_frame(renderer, s) for s in scenes], frames=args.frames)
-            for (name, shader, *_), t in zip(CONFIGS, times):
+            cpu = [[] for _ in scenes]
+            times = time_frames([with_cpu_time(gl_frame(renderer, s), c) for s, c in zip(scenes, cpu)],
+                                frames=args.frames)
+            for (name, shader, *_), t, c in zip(CONFIGS, times, cpu):
                 draw, read = t["ms"], t["readback_ms"]
                 rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
-                             "ms": round(draw, 2), "readback_ms": round(read, 2)})
+                             "ms": round(draw, 2), "readback_ms": round(read, 2),
+                             "cpu_ms": round(statistics.median(c[-args.frames:]), 2)})
                 print(f"samples={samples} {name:55s} {draw:8.2f} ms  readback {read:6.2f} ms", file=sys.stderr)
     for row in rows:
         phong = next(r["ms"] for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
         row["vs_phong"] = round(row["ms"] / phong, 3)
+        phong_cpu = next(r["cpu_ms"] for r in rows if r["samples"] == row["samples"] and r["config"] == "phong (fragment)")
+        row["cpu_vs_phong"] = round(row["cpu_ms"] / phong_cpu, 3)
 
     date = dt.date.today().isoformat()
     out = Path(args.out)
@@ -102,10 +123,12 @@ def main(argv=None) -> int:
     lines = [f"# Shader frame times, teapot {args.size}², {date}", "",
              f"- GL_RENDERER: `{gl_renderer}`", f"- CPU: {cpu}",
              f"- medians of {args.frames} frames after 2 warm-up frames, each bounded by ctx.finish(); "
-             "readback (glReadPixels RGB8) timed separately", "",
-             "| samples | config | ms/frame | readback ms | × phong (fragment) |", "|---|---|---|---|---|"]
-    lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} |"
-              for r in rows]
+             "readback (glReadPixels RGB8) timed separately; CPU ms = process CPU time of the frame (all threads, "
+             "llvmpipe's included: less disturbed by other processes on a busy machine)", "",
+             "| samples | config | ms/frame | readback ms | × phong (fragment) | CPU ms | CPU × phong |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} | "
+              f"{r['cpu_ms']:.2f} | {r['cpu_vs_phong']:.2f} |" for r in rows]
     atomic_write_bytes(out / f"shaders_{date}.md", ("\n".join(lines) + "\n").encode())
     for samples in args.samples:
         pen = next(r for r in rows if r["samples"] == samples and r["config"].startswith("penink array trilinear blend silhouettes"))
