@@ -123,9 +123,9 @@ class StyleSection:
                        "faces most, at stroke_density) or uv (the mesh's uv x uv_scale)", choices=MAPPINGS)
     stroke_density: float = key("number", 2.0, "mapping object: atlas tiles per unit length (the mesh fits a unit "
                                 "sphere)", lo=1e-3, hi=1e4)
-    stroke_orientation: str = key("choice", "level", "mapping object, diagonal hatch styles: strokes along the "
-                                  "level sets of the height (rings on tops: projections meet without seams) or "
-                                  "along each projection's axes (the earlier default)", choices=STROKE_ORIENTATIONS)
+    stroke_orientation: str = key("choice", "level", "mapping object: hatching along the level sets of the height "
+                                  "(rings on tops; projections meet without seams) or along each projection's own "
+                                  "axes (the earlier default)", choices=STROKE_ORIENTATIONS)
     uv_scale: tuple = key("uv", (1.0, 1.0), "mapping uv: atlas repeats per uv unit: a number or [u, v]", lo=1e-6,
                           hi=1e6, first=True)
     ink: tuple = key("vector", (0.0, 0.0, 0.0), "ink colour", **_UNIT)
