@@ -23,8 +23,10 @@
 // it where its weight is 0 saves nothing): each fragment takes the projection its normal faces most, the
 // choice dithered per cell by up to MAPPING_JITTER of |N|, so where two projections meet their strokes
 // (running the same way) interleave cell by cell instead of meeting on a line.
-// The fetches use the implicit derivatives (textureLod or textureGrad cost ~0.2x Phong more on
-// llvmpipe): a pixel quad straddling a rotation step takes a coarser mip level at that one quad.
+// The fetches use the implicit derivatives (any per-pixel level, textureLod, textureGrad or a bias,
+// costs ~0.3x Phong more on llvmpipe): a pixel quad straddling a rotation step takes a coarser mip
+// level at that one quad. The level moves with the view angle (README, "Flicker": the turntable
+// residual over the teapot's authored uv is that, not the projections).
 // With DIRECTION_SURFACE every projection (planes (y, z), (x, z), (y, x)) is rotated so the strokes
 // follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in 16
 // uniform orientations, rounded stochastically per cell (a polynomial angle and Taylor series instead of
