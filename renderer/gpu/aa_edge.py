@@ -24,8 +24,9 @@ import numpy as np
 
 from renderer.gpu.cache import PerObject
 from renderer.gpu.shaderlib import compose
+from renderer.meshes.intersections import part_crossings
 
-__all__ = ["box_coverage", "feature_edges", "edge_targets", "EdgeResolve"]
+__all__ = ["box_coverage", "feature_edges", "with_crossings", "edge_targets", "EdgeResolve"]
 
 
 def box_coverage(normal, distance) -> np.ndarray:
@@ -115,6 +116,26 @@ def feature_edges(positions, normals, faces, *, crease_angle: float, face_group=
     return np.ascontiguousarray(np.stack([o[h1], a[h1], b[h1], apex2], axis=1), np.uint32)
 
 
+def with_crossings(positions, index, segments) -> tuple:
+    """``(positions, index)`` with each crossing segment appended as a static feature edge ``a, a, b, a``.
+
+    ``segments`` (:func:`renderer.meshes.intersections.part_crossings`) lie inside faces, on no mesh
+    edge; their ends become new vertices after the mesh's own.
+
+    Examples
+    --------
+    >>> p, i = with_crossings(np.zeros((3, 3)), np.zeros((0, 4), np.uint32), np.ones((1, 2, 3)))
+    >>> p.shape, i.tolist()
+    ((5, 3), [[3, 3, 4, 3]])
+    """
+    positions = np.asarray(positions, np.float64)
+    segments = np.asarray(segments, np.float64).reshape(-1, 2, 3)
+    a = len(positions) + 2 * np.arange(len(segments), dtype=np.int64)
+    rows = np.stack([a, a, a + 1, a], axis=1).astype(np.uint32)
+    return (np.concatenate([positions, segments.reshape(-1, 3)]),
+            np.ascontiguousarray(np.concatenate([np.asarray(index, np.uint32).reshape(-1, 4), rows]), np.uint32))
+
+
 def edge_targets(ctx, cache: dict, size: tuple) -> tuple:
     """``(draw, resolve)``: draw = RGBA8 colour texture + depth texture (the shading pass), resolve = RGBA8."""
     key = ("edge", size)
@@ -132,6 +153,7 @@ class EdgeResolve:
         self.ctx = ctx
         self._program_object = None
         self._edges_of = PerObject()   # mesh -> {crease angle: (vbo, ibo, vao, index count)}
+        self._crossings_of = PerObject()   # mesh -> (S, 2, 3) segments where its parts pierce each other
 
     def _program(self):
         if self._program_object is None:
@@ -151,7 +173,9 @@ class EdgeResolve:
                 group[np.asarray(members, np.int64)] = k
             index = feature_edges(mesh.positions, mesh.normals, mesh.faces, crease_angle=crease_angle,
                                   face_group=group)
-            vbo = self.ctx.buffer(np.ascontiguousarray(mesh.positions, np.float32).tobytes())
+            positions, index = with_crossings(mesh.positions, index, self._crossings_of.get(
+                mesh, lambda: part_crossings(mesh.positions, mesh.faces, group)))
+            vbo = self.ctx.buffer(np.ascontiguousarray(positions, np.float32).tobytes())
             ibo = self.ctx.buffer(index.tobytes())
             vao = self.ctx.vertex_array(self._program(), [(vbo, "3f", "in_position")], index_buffer=ibo,
                                         index_element_size=4)
@@ -186,6 +210,7 @@ class EdgeResolve:
 
     def forget(self, mesh) -> None:
         """Release the edge buffers made for ``mesh``."""
+        self._crossings_of.pop(mesh)
         for vbo, ibo, vao, _ in (self._edges_of.pop(mesh) or {}).values():
             for part in (vao, vbo, ibo):
                 part.release()
