@@ -1,10 +1,15 @@
 #version 330 core
-// Edge anti-aliasing (aa = "edge"), fragment stage: every pixel was shaded once (uColor); where a feature
-// edge crosses this pixel's square, the part beyond the edge takes the colour of the neighbour across it
-// (one pixel along the major axis). The part kept is the exact area of the square on the centre's side of
-// the edge line (box_coverage), not a count of samples. The edge is skipped where it is hidden: the pixel
-// on its open side (away from its faces) shows something nearer than the edge.
+// Edge anti-aliasing (aa = "edge"), fragment stage: every pixel was shaded once (uColor). Where a feature edge
+// crosses this pixel's square, the pixel becomes the mix of the colours of the edge's two sides by the exact
+// area of the square on each side (box_coverage), not a count of samples. Each side's colour is estimated
+// from the 3 x 3 pixels around this one whose centres lie on that side: weighted by a Gaussian (uSigma px) of
+// their distance from the edge's nearest point and faded in over uSideFade px from the edge, so the estimate
+// changes continuously as the edge moves across pixel centres (no popping from frame to frame); it fades into
+// this pixel's own colour as the centre moves away from the edge, up to uBand px beyond the pixels the edge
+// crosses. Each pixel takes the edge nearest to it (depth = distance to the segment). The edge is skipped where
+// it is hidden: the pixel on its open side (away from its faces) shows something nearer than the edge.
 #include <aa_coverage_pars>
+flat in vec4 aaSegment;
 flat in vec3 aaLine;
 in float aaEyeDepth;
 uniform sampler2D uColor;
@@ -12,6 +17,9 @@ uniform sampler2D uDepth;
 uniform float uNear;
 uniform float uFar;
 uniform float uDepthTolerance;   // relative: nearer than (1 - tolerance) x the edge's depth hides it
+uniform float uSideFade;
+uniform float uSigma;
+uniform float uBand;
 out vec4 fragColor;
 
 float eye_depth(float window) {
@@ -19,16 +27,44 @@ float eye_depth(float window) {
     return 2.0 * uNear * uFar / (uFar + uNear - ndc * (uFar - uNear));
 }
 
+// the colour of the side `side` (+1: the faces' side) of the edge (n, c) near its point `foot`, or `fallback`
+vec4 side_colour(ivec2 p, vec2 foot, float side, vec4 fallback) {
+    vec4 sum = vec4(0.0);
+    float total = 0.0;
+    ivec2 hi = textureSize(uColor, 0) - 1;
+    for (int dy = -1; dy <= 1; dy++) {
+        for (int dx = -1; dx <= 1; dx++) {
+            ivec2 t = clamp(p + ivec2(dx, dy), ivec2(0), hi);
+            vec2 centre = vec2(t) + 0.5;
+            float beyond = side * (dot(aaLine.xy, centre) + aaLine.z);
+            float r = length(centre - foot);
+            float w = clamp(beyond / uSideFade, 0.0, 1.0) * exp(-r * r / (uSigma * uSigma));
+            sum += w * texelFetch(uColor, t, 0);
+            total += w;
+        }
+    }
+    return total > 0.0 ? sum / total : fallback;
+}
+
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
-    float d = dot(aaLine.xy, gl_FragCoord.xy) + aaLine.z;
-    vec2 mine = d >= 0.0 ? aaLine.xy : -aaLine.xy;       // normal towards this pixel's side
-    float keep = box_coverage(mine, abs(d));
-    if (keep >= 1.0) discard;
+    vec2 n = aaLine.xy;
+    float d = dot(n, gl_FragCoord.xy) + aaLine.z;            // signed distance, > 0 on the faces' side
+    float inside = box_coverage(n, d);                        // area of the square on the faces' side
+    float reach = 0.5 * (abs(n.x) + abs(n.y)) + uBand;        // the edge crosses the square below reach - uBand
+    if (abs(d) >= reach) discard;
+    vec2 mine = d >= 0.0 ? n : -n;
     ivec2 across = abs(mine.x) >= abs(mine.y) ? ivec2(mine.x > 0.0 ? -1 : 1, 0) : ivec2(0, mine.y > 0.0 ? -1 : 1);
-    ivec2 hi = textureSize(uColor, 0) - 1;
-    ivec2 q = clamp(p + across, ivec2(0), hi);
+    ivec2 q = clamp(p + across, ivec2(0), textureSize(uColor, 0) - 1);
     ivec2 open = d >= 0.0 ? q : p;
     if (eye_depth(texelFetch(uDepth, open, 0).r) < aaEyeDepth * (1.0 - uDepthTolerance)) discard;
-    fragColor = mix(texelFetch(uColor, q, 0), texelFetch(uColor, p, 0), keep);
+    vec2 ab = aaSegment.zw - aaSegment.xy;
+    vec2 ap = gl_FragCoord.xy - aaSegment.xy;
+    float h = clamp(dot(ap, ab) / max(dot(ab, ab), 1e-12), 0.0, 1.0);
+    gl_FragDepth = clamp(length(ap - ab * h) * 0.125, 0.0, 1.0);   // the nearest edge wins the pixel
+    vec4 own = texelFetch(uColor, p, 0);
+    vec2 foot = gl_FragCoord.xy - d * n;
+    vec4 faces = inside > 0.0 ? mix(side_colour(p, foot, 1.0, own), own, clamp(d / reach, 0.0, 1.0)) : own;
+    vec4 away = inside < 1.0 ? mix(side_colour(p, foot, -1.0, own), own, clamp(-d / reach, 0.0, 1.0)) : own;
+    fragColor = mix(away, faces, inside);
 }

@@ -4,10 +4,13 @@
 // on screen -- a silhouette, where the surface folds away from the viewer -- or when both apexes are the
 // same vertex: the static features (boundaries, creases, normal seams, part boundaries) marked so by
 // renderer.gpu.aa_edge.feature_edges. A feature edge becomes a screen-aligned quad covering every pixel
-// whose square the edge line crosses (1 px each side, 0.75 px past the ends); other edges emit nothing.
+// whose square the edge line crosses, and uBand px more, each side (0.5 px past the ends); other edges emit
+// nothing.
 layout(lines_adjacency) in;
 layout(triangle_strip, max_vertices = 4) out;
 uniform vec2 uViewport;
+uniform float uBand;      // the fragment stage also fades pixels up to uBand px beyond those the edge crosses
+flat out vec4 aaSegment;   // the edge's ends in pixels (a.xy, b.xy)
 flat out vec3 aaLine;      // (n, c): signed distance in pixels = dot(n, gl_FragCoord.xy) + c, > 0 on the faces' side
 out float aaEyeDepth;      // eye-space depth along the edge (clip w)
 
@@ -15,9 +18,12 @@ vec2 to_pixels(vec4 clip) {
     return (clip.xy / clip.w * 0.5 + 0.5) * uViewport;
 }
 
-void corner(vec2 pixel, vec4 clip) {
+// outputs are undefined after EmitVertex: every corner sets them all
+void corner(vec2 pixel, vec4 clip, vec3 line, vec4 segment) {
     gl_Position = vec4((pixel / uViewport * 2.0 - 1.0) * clip.w, clip.z, clip.w);
     aaEyeDepth = clip.w;
+    aaLine = line;
+    aaSegment = segment;
     EmitVertex();
 }
 
@@ -35,11 +41,12 @@ void main() {
     bool marked = gl_in[0].gl_Position == gl_in[3].gl_Position;
     if (!marked && s1 * s2 <= 0.0) return;        // the faces lie on both sides: not a silhouette
     if (s1 < 0.0) n = -n;
-    aaLine = vec3(n, -dot(n, a));
-    vec2 along = d * 0.75, side = n * 1.0;
-    corner(a - along + side, ca);
-    corner(a - along - side, ca);
-    corner(b + along + side, cb);
-    corner(b + along - side, cb);
+    vec3 line = vec3(n, -dot(n, a));
+    vec4 segment = vec4(a, b);
+    vec2 along = d * 0.5, side = n * (0.75 + uBand);
+    corner(a - along + side, ca, line, segment);
+    corner(a - along - side, ca, line, segment);
+    corner(b + along + side, cb, line, segment);
+    corner(b + along - side, cb, line, segment);
     EndPrimitive();
 }

@@ -33,6 +33,8 @@ def test_truth_scene_sets_the_ideal_knobs():
                                       "style.lighting": "vertex"})
     t = rb.truth_scene(s)
     assert t.output.size == (400, 400) and t.output.samples == 0
+    # one truth whatever the anti-aliasing under test (edge AA with 0 samples would still run)
+    assert rb.truth_scene(s.replace(**{"output.aa": "edge"})) == t and t.output.aa == "none"
     assert (t.style.filter, t.style.blend, t.style.mode, t.style.lighting) == ("aniso16", True, "array", "fragment")
     assert rb.truth_factor(small(size=4096)) == 2
 

@@ -115,11 +115,14 @@ def truth_factor(scene, *, supersample=SUPERSAMPLE, max_side=MAX_TRUTH_SIDE) -> 
 
 
 def truth_scene(scene, *, factor=None):
-    """The scene with ideal knobs (array, blend, aniso16, per-fragment lighting), ``factor`` x larger, no MSAA."""
+    """The scene with ideal knobs (array, blend, aniso16, per-fragment lighting), ``factor`` x larger, no anti-aliasing.
+
+    The same for every ``[output].aa``: each anti-aliasing method is measured against one truth.
+    """
     factor = truth_factor(scene) if factor is None else factor
     w, h = scene.output.size
-    changes = {"output.size": [w * factor, h * factor], "output.samples": 0, "style.lighting": "fragment",
-               "style.filter": "aniso16"}
+    changes = {"output.size": [w * factor, h * factor], "output.samples": 0, "output.aa": "none",
+               "style.lighting": "fragment", "style.filter": "aniso16"}
     if REGISTRY[scene.style.shader].can("ATLAS_MODES"):
         changes.update({"style.mode": "array", "style.blend": True})
     return scene.replace(**changes)

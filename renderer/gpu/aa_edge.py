@@ -137,12 +137,17 @@ def with_crossings(positions, index, segments) -> tuple:
 
 
 def edge_targets(ctx, cache: dict, size: tuple) -> tuple:
-    """``(draw, resolve)``: draw = RGBA8 colour texture + depth texture (the shading pass), resolve = RGBA8."""
+    """``(draw, resolve, nearest)`` framebuffers of ``size`` (made once, kept in ``cache``).
+
+    draw: RGBA8 colour texture + depth texture (the shading pass); resolve: RGBA8 (what is read
+    back); nearest: resolve's colour with a depth buffer of its own, for the edge pass (each
+    pixel takes the edge nearest to its centre).
+    """
     key = ("edge", size)
     if key not in cache:
         draw = ctx.framebuffer([ctx.texture(size, 4)], ctx.depth_texture(size))
-        resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)])
-        cache[key] = (draw, resolve)
+        colour = ctx.renderbuffer(size, 4)
+        cache[key] = (draw, ctx.framebuffer([colour]), ctx.framebuffer([colour], ctx.depth_renderbuffer(size)))
     return cache[key]
 
 
@@ -182,8 +187,15 @@ class EdgeResolve:
             per_angle[key] = (vbo, ibo, vao, int(index.size))
         return per_angle[key][2], per_angle[key][3]
 
-    def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, depth_tolerance: float = 0.02) -> None:
-        """Copy ``draw``'s colour to ``target``, then redraw the pixels crossed by visible feature edges."""
+    def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, nearest, depth_tolerance: float = 0.02,
+                side_fade: float = 0.5, sigma: float = 1.1, band: float = 1.0) -> None:
+        """Copy ``draw``'s colour to ``target``, then redraw the pixels along visible feature edges.
+
+        ``nearest`` shares ``target``'s colour and has a depth buffer (:func:`edge_targets`). Each
+        side's colour is the mean of the 3 x 3 pixels on that side, Gaussian-weighted (``sigma`` px)
+        by distance from the edge's nearest point and faded in over ``side_fade`` px from the edge;
+        pixels up to ``band`` px beyond those the edge crosses fade back to their own colour.
+        """
         import moderngl
 
         from renderer.scene.camera import clip_planes
@@ -198,15 +210,15 @@ class EdgeResolve:
         draw.depth_attachment.use(1)
         for name, value in (("uColor", 0), ("uDepth", 1), ("uViewProjection", setup["view_projection"]),
                             ("uViewport", tuple(float(v) for v in target.size)), ("uNear", near), ("uFar", far),
-                            ("uDepthTolerance", depth_tolerance)):
+                            ("uDepthTolerance", depth_tolerance), ("uSideFade", side_fade), ("uSigma", sigma),
+                            ("uBand", band)):
             set_uniform(prog, name, value)
-        target.use()
+        nearest.color_mask = (False, False, False, False)   # clear only the depth: the distance to the nearest edge
+        nearest.clear(depth=1.0)
+        nearest.color_mask = (True, True, True, True)
+        nearest.use()
         ctx.viewport = (0, 0) + tuple(target.size)
-        ctx.disable(moderngl.DEPTH_TEST)
-        try:
-            vao.render(moderngl.LINES_ADJACENCY, vertices=count)
-        finally:
-            ctx.enable(moderngl.DEPTH_TEST)
+        vao.render(moderngl.LINES_ADJACENCY, vertices=count)
 
     def forget(self, mesh) -> None:
         """Release the edge buffers made for ``mesh``."""

@@ -73,7 +73,7 @@ def read_planes(fbo, size: tuple, count: int) -> list:
 
 
 def release_framebuffers(ctx, cache: dict, *, rebind_default: bool) -> None:
-    """Release every framebuffer in ``cache`` and its attachments (each once); the caller empties the dict.
+    """Release every framebuffer in ``cache`` and its attachments (each once, even if shared); the caller empties the dict.
 
     ``rebind_default``: bind the default framebuffer first (a context that outlives
     the renderer: releasing the bound framebuffer breaks moderngl's next ``use()``).
@@ -81,8 +81,9 @@ def release_framebuffers(ctx, cache: dict, *, rebind_default: bool) -> None:
     if cache and rebind_default:
         ctx.detect_framebuffer(0).use()
     fbos = {id(f): f for v in cache.values() for f in (v if isinstance(v, tuple) else (v,))}
+    attachments = {id(a): a for fbo in fbos.values() for a in (*fbo.color_attachments, fbo.depth_attachment)
+                   if a is not None}                        # an attachment may be shared (edge AA's nearest target)
     for fbo in fbos.values():
-        for att in list(fbo.color_attachments) + [fbo.depth_attachment]:
-            if att is not None:
-                att.release()
         fbo.release()
+    for att in attachments.values():
+        att.release()

@@ -260,7 +260,7 @@ class Renderer:
         if aa == "edge":
             from renderer.gpu.aa_edge import edge_targets
 
-            draw, resolve = edge_targets(ctx, self._framebuffers, size)
+            draw, resolve, _ = edge_targets(ctx, self._framebuffers, size)
         else:
             draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples if aa == "msaa" else 0)
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
@@ -306,11 +306,12 @@ class Renderer:
             passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
                         height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
         if "AA_EDGE" in feats:
-            from renderer.gpu.aa_edge import EdgeResolve
+            from renderer.gpu.aa_edge import EdgeResolve, edge_targets
 
             if self._edge_resolve is None:
                 self._edge_resolve = EdgeResolve(self.ctx)
-            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle)
+            nearest = edge_targets(self.ctx, self._framebuffers, tuple(scene.output.size))[2]
+            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle, nearest=nearest)
         elif draw is not resolve:
             self.ctx.copy_framebuffer(resolve, draw)
         if "OUTLINE_SCREEN" in feats:
