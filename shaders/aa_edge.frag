@@ -2,12 +2,12 @@
 // Edge anti-aliasing (aa = "edge"), fragment stage: every pixel was shaded once (uColor). Where a feature edge
 // crosses this pixel's square, the pixel becomes the mix of the colours of the edge's two sides by the exact
 // area of the square on each side (box_coverage), not a count of samples. Each side's colour is estimated
-// from the 3 x 3 pixels around this one whose centres lie on that side: weighted by a Gaussian (uSigma px) of
-// their distance from the edge's nearest point and faded in over uSideFade px from the edge, so the estimate
-// changes continuously as the edge moves across pixel centres (no popping from frame to frame); it fades into
-// this pixel's own colour as the centre moves away from the edge, up to uBand px beyond the pixels the edge
-// crosses. Each pixel takes the edge nearest to it (depth = distance to the segment). The edge is skipped where
-// it is hidden: the pixel on its open side (away from its faces) shows something nearer than the edge.
+// from the 3 x 3 pixels around this one whose centres lie on that side, weighted by a Gaussian of their
+// distance from the edge's nearest point (uFalloff) and faded in over uSideFade px from the edge, so the
+// estimate changes continuously as the edge moves across pixel centres (no popping from frame to frame); it
+// fades into this pixel's own colour as the centre moves away from the edge, up to uBand px beyond the pixels
+// the edge crosses. Each pixel takes the edge nearest to it (depth = distance to the segment). The edge is
+// skipped where it is hidden: the pixel on its open side (away from its faces) shows something nearer than it.
 #include <aa_coverage_pars>
 flat in vec4 aaSegment;
 flat in vec3 aaLine;
@@ -18,7 +18,7 @@ uniform float uNear;
 uniform float uFar;
 uniform float uDepthTolerance;   // relative: nearer than (1 - tolerance) x the edge's depth hides it
 uniform float uSideFade;
-uniform float uSigma;
+uniform float uFalloff;   // the Gaussian's -log2(e) / sigma^2
 uniform float uBand;
 out vec4 fragColor;
 
@@ -27,23 +27,29 @@ float eye_depth(float window) {
     return 2.0 * uNear * uFar / (uFar + uNear - ndc * (uFar - uNear));
 }
 
-// the colour of the side `side` (+1: the faces' side) of the edge (n, c) near its point `foot`, or `fallback`
-vec4 side_colour(ivec2 p, vec2 foot, float side, vec4 fallback) {
-    vec4 sum = vec4(0.0);
-    float total = 0.0;
+// the colours of the two sides of the edge near its point `foot` (fetching each of the 3 x 3 pixels once):
+// (faces' side, open side), each `fallback` where no pixel centre lies on it
+void side_colours(ivec2 p, vec2 foot, vec4 fallback, out vec4 faces, out vec4 away) {
+    vec4 sum_faces = vec4(0.0), sum_away = vec4(0.0);
+    float total_faces = 0.0, total_away = 0.0;
     ivec2 hi = textureSize(uColor, 0) - 1;
     for (int dy = -1; dy <= 1; dy++) {
         for (int dx = -1; dx <= 1; dx++) {
             ivec2 t = clamp(p + ivec2(dx, dy), ivec2(0), hi);
             vec2 centre = vec2(t) + 0.5;
-            float beyond = side * (dot(aaLine.xy, centre) + aaLine.z);
-            float r = length(centre - foot);
-            float w = clamp(beyond / uSideFade, 0.0, 1.0) * exp(-r * r / (uSigma * uSigma));
-            sum += w * texelFetch(uColor, t, 0);
-            total += w;
+            float beyond = dot(aaLine.xy, centre) + aaLine.z;
+            vec2 r = centre - foot;
+            float g = exp2(dot(r, r) * uFalloff);
+            vec4 c = texelFetch(uColor, t, 0);
+            float wf = clamp(beyond / uSideFade, 0.0, 1.0) * g, wa = clamp(-beyond / uSideFade, 0.0, 1.0) * g;
+            sum_faces += wf * c;
+            total_faces += wf;
+            sum_away += wa * c;
+            total_away += wa;
         }
     }
-    return total > 0.0 ? sum / total : fallback;
+    faces = total_faces > 0.0 ? sum_faces / total_faces : fallback;
+    away = total_away > 0.0 ? sum_away / total_away : fallback;
 }
 
 void main() {
@@ -64,7 +70,9 @@ void main() {
     gl_FragDepth = clamp(length(ap - ab * h) * 0.125, 0.0, 1.0);   // the nearest edge wins the pixel
     vec4 own = texelFetch(uColor, p, 0);
     vec2 foot = gl_FragCoord.xy - d * n;
-    vec4 faces = inside > 0.0 ? mix(side_colour(p, foot, 1.0, own), own, clamp(d / reach, 0.0, 1.0)) : own;
-    vec4 away = inside < 1.0 ? mix(side_colour(p, foot, -1.0, own), own, clamp(-d / reach, 0.0, 1.0)) : own;
+    vec4 faces, away;
+    side_colours(p, foot, own, faces, away);
+    faces = mix(faces, own, clamp(d / reach, 0.0, 1.0));
+    away = mix(away, own, clamp(-d / reach, 0.0, 1.0));
     fragColor = mix(away, faces, inside);
 }

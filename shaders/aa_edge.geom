@@ -43,7 +43,7 @@ void main() {
     if (s1 < 0.0) n = -n;
     vec3 line = vec3(n, -dot(n, a));
     vec4 segment = vec4(a, b);
-    vec2 along = d * 0.5, side = n * (0.75 + uBand);
+    vec2 along = d * 0.5, side = n * (0.5 * (abs(n.x) + abs(n.y)) + uBand + 0.01);   // the fragment stage reach
     corner(a - along + side, ca, line, segment);
     corner(a - along - side, ca, line, segment);
     corner(b + along + side, cb, line, segment);

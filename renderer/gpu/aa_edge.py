@@ -5,10 +5,17 @@ into a colour texture with a depth texture. Then :class:`EdgeResolve` copies
 it to the output and draws the mesh's edges once more (GL_LINES_ADJACENCY,
 :func:`feature_edges`): the geometry stage ``shaders/aa_edge.geom`` keeps the
 *feature* edges (silhouettes, found per frame; boundaries, creases, normal
-seams and part boundaries, marked in the index buffer) as thin screen-space
-quads, and ``shaders/aa_edge.frag`` mixes each pixel the edge crosses with
-its neighbour across the edge by the exact area the edge cuts from the pixel
-square (:func:`box_coverage`). Only the pixels along feature edges run it.
+seams and part boundaries, marked in the index buffer; and the curves where
+parts pierce each other, :func:`renderer.meshes.intersections.part_crossings`,
+computed once per mesh and appended by :func:`with_crossings`) as thin
+screen-space quads. ``shaders/aa_edge.frag`` gives each pixel the edge crosses
+the mix of the edge's two sides by the exact area the edge cuts from the pixel
+square (:func:`box_coverage`); each side's colour is a Gaussian-weighted mean
+of the 3 x 3 pixels on that side, faded in from the edge, so it changes
+continuously as the edge moves (less flicker than taking one neighbour), and
+pixels up to ``band`` px further fade back to their own colour. Each pixel
+takes the nearest edge (a depth buffer holds the distance). Only the pixels
+along feature edges run it.
 
 Examples
 --------
@@ -188,7 +195,7 @@ class EdgeResolve:
         return per_angle[key][2], per_angle[key][3]
 
     def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, nearest, depth_tolerance: float = 0.02,
-                side_fade: float = 0.5, sigma: float = 1.1, band: float = 1.0) -> None:
+                side_fade: float = 0.5, sigma: float = 1.3, band: float = 1.0) -> None:
         """Copy ``draw``'s colour to ``target``, then redraw the pixels along visible feature edges.
 
         ``nearest`` shares ``target``'s colour and has a depth buffer (:func:`edge_targets`). Each
@@ -210,8 +217,8 @@ class EdgeResolve:
         draw.depth_attachment.use(1)
         for name, value in (("uColor", 0), ("uDepth", 1), ("uViewProjection", setup["view_projection"]),
                             ("uViewport", tuple(float(v) for v in target.size)), ("uNear", near), ("uFar", far),
-                            ("uDepthTolerance", depth_tolerance), ("uSideFade", side_fade), ("uSigma", sigma),
-                            ("uBand", band)):
+                            ("uDepthTolerance", depth_tolerance), ("uSideFade", side_fade),
+                            ("uFalloff", -math.log2(math.e) / sigma ** 2), ("uBand", band)):
             set_uniform(prog, name, value)
         nearest.color_mask = (False, False, False, False)   # clear only the depth: the distance to the nearest edge
         nearest.clear(depth=1.0)
