@@ -5,10 +5,17 @@ into a colour texture with a depth texture. Then :class:`EdgeResolve` copies
 it to the output and draws the mesh's edges once more (GL_LINES_ADJACENCY,
 :func:`feature_edges`): the geometry stage ``shaders/aa_edge.geom`` keeps the
 *feature* edges (silhouettes, found per frame; boundaries, creases, normal
-seams and part boundaries, marked in the index buffer) as thin screen-space
-quads, and ``shaders/aa_edge.frag`` mixes each pixel the edge crosses with
-its neighbour across the edge by the exact area the edge cuts from the pixel
-square (:func:`box_coverage`). Only the pixels along feature edges run it.
+seams and part boundaries, marked in the index buffer; and the curves where
+parts pierce each other, :func:`renderer.meshes.intersections.part_crossings`,
+computed once per mesh and appended by :func:`with_crossings`) as thin
+screen-space quads. ``shaders/aa_edge.frag`` gives each pixel the edge crosses
+the mix of the edge's two sides by the exact area the edge cuts from the pixel
+square (:func:`box_coverage`); each side's colour is a Gaussian-weighted mean
+of the 3 x 3 pixels on that side, faded in from the edge, so it changes
+continuously as the edge moves (less flicker than taking one neighbour), and
+pixels up to ``band`` px further fade back to their own colour. Each pixel
+takes the nearest edge (a depth buffer holds the distance). Only the pixels
+along feature edges run it.
 
 Examples
 --------
@@ -24,8 +31,9 @@ import numpy as np
 
 from renderer.gpu.cache import PerObject
 from renderer.gpu.shaderlib import compose
+from renderer.meshes.intersections import part_crossings
 
-__all__ = ["box_coverage", "feature_edges", "edge_targets", "EdgeResolve"]
+__all__ = ["box_coverage", "feature_edges", "with_crossings", "edge_targets", "EdgeResolve"]
 
 
 def box_coverage(normal, distance) -> np.ndarray:
@@ -115,13 +123,38 @@ def feature_edges(positions, normals, faces, *, crease_angle: float, face_group=
     return np.ascontiguousarray(np.stack([o[h1], a[h1], b[h1], apex2], axis=1), np.uint32)
 
 
+def with_crossings(positions, index, segments) -> tuple:
+    """``(positions, index)`` with each crossing segment appended as a static feature edge ``a, a, b, a``.
+
+    ``segments`` (:func:`renderer.meshes.intersections.part_crossings`) lie inside faces, on no mesh
+    edge; their ends become new vertices after the mesh's own.
+
+    Examples
+    --------
+    >>> p, i = with_crossings(np.zeros((3, 3)), np.zeros((0, 4), np.uint32), np.ones((1, 2, 3)))
+    >>> p.shape, i.tolist()
+    ((5, 3), [[3, 3, 4, 3]])
+    """
+    positions = np.asarray(positions, np.float64)
+    segments = np.asarray(segments, np.float64).reshape(-1, 2, 3)
+    a = len(positions) + 2 * np.arange(len(segments), dtype=np.int64)
+    rows = np.stack([a, a, a + 1, a], axis=1).astype(np.uint32)
+    return (np.concatenate([positions, segments.reshape(-1, 3)]),
+            np.ascontiguousarray(np.concatenate([np.asarray(index, np.uint32).reshape(-1, 4), rows]), np.uint32))
+
+
 def edge_targets(ctx, cache: dict, size: tuple) -> tuple:
-    """``(draw, resolve)``: draw = RGBA8 colour texture + depth texture (the shading pass), resolve = RGBA8."""
+    """``(draw, resolve, nearest)`` framebuffers of ``size`` (made once, kept in ``cache``).
+
+    draw: RGBA8 colour texture + depth texture (the shading pass); resolve: RGBA8 (what is read
+    back); nearest: resolve's colour with a depth buffer of its own, for the edge pass (each
+    pixel takes the edge nearest to its centre).
+    """
     key = ("edge", size)
     if key not in cache:
         draw = ctx.framebuffer([ctx.texture(size, 4)], ctx.depth_texture(size))
-        resolve = ctx.framebuffer([ctx.renderbuffer(size, 4)])
-        cache[key] = (draw, resolve)
+        colour = ctx.renderbuffer(size, 4)
+        cache[key] = (draw, ctx.framebuffer([colour]), ctx.framebuffer([colour], ctx.depth_renderbuffer(size)))
     return cache[key]
 
 
@@ -132,6 +165,7 @@ class EdgeResolve:
         self.ctx = ctx
         self._program_object = None
         self._edges_of = PerObject()   # mesh -> {crease angle: (vbo, ibo, vao, index count)}
+        self._crossings_of = PerObject()   # mesh -> (S, 2, 3) segments where its parts pierce each other
 
     def _program(self):
         if self._program_object is None:
@@ -151,15 +185,24 @@ class EdgeResolve:
                 group[np.asarray(members, np.int64)] = k
             index = feature_edges(mesh.positions, mesh.normals, mesh.faces, crease_angle=crease_angle,
                                   face_group=group)
-            vbo = self.ctx.buffer(np.ascontiguousarray(mesh.positions, np.float32).tobytes())
+            positions, index = with_crossings(mesh.positions, index, self._crossings_of.get(
+                mesh, lambda: part_crossings(mesh.positions, mesh.faces, group)))
+            vbo = self.ctx.buffer(np.ascontiguousarray(positions, np.float32).tobytes())
             ibo = self.ctx.buffer(index.tobytes())
             vao = self.ctx.vertex_array(self._program(), [(vbo, "3f", "in_position")], index_buffer=ibo,
                                         index_element_size=4)
             per_angle[key] = (vbo, ibo, vao, int(index.size))
         return per_angle[key][2], per_angle[key][3]
 
-    def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, depth_tolerance: float = 0.02) -> None:
-        """Copy ``draw``'s colour to ``target``, then redraw the pixels crossed by visible feature edges."""
+    def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, nearest, depth_tolerance: float = 0.02,
+                side_fade: float = 0.5, sigma: float = 1.3, band: float = 1.0) -> None:
+        """Copy ``draw``'s colour to ``target``, then redraw the pixels along visible feature edges.
+
+        ``nearest`` shares ``target``'s colour and has a depth buffer (:func:`edge_targets`). Each
+        side's colour is the mean of the 3 x 3 pixels on that side, Gaussian-weighted (``sigma`` px)
+        by distance from the edge's nearest point and faded in over ``side_fade`` px from the edge;
+        pixels up to ``band`` px beyond those the edge crosses fade back to their own colour.
+        """
         import moderngl
 
         from renderer.scene.camera import clip_planes
@@ -174,18 +217,19 @@ class EdgeResolve:
         draw.depth_attachment.use(1)
         for name, value in (("uColor", 0), ("uDepth", 1), ("uViewProjection", setup["view_projection"]),
                             ("uViewport", tuple(float(v) for v in target.size)), ("uNear", near), ("uFar", far),
-                            ("uDepthTolerance", depth_tolerance)):
+                            ("uDepthTolerance", depth_tolerance), ("uSideFade", side_fade),
+                            ("uFalloff", -math.log2(math.e) / sigma ** 2), ("uBand", band)):
             set_uniform(prog, name, value)
-        target.use()
+        nearest.color_mask = (False, False, False, False)   # clear only the depth: the distance to the nearest edge
+        nearest.clear(depth=1.0)
+        nearest.color_mask = (True, True, True, True)
+        nearest.use()
         ctx.viewport = (0, 0) + tuple(target.size)
-        ctx.disable(moderngl.DEPTH_TEST)
-        try:
-            vao.render(moderngl.LINES_ADJACENCY, vertices=count)
-        finally:
-            ctx.enable(moderngl.DEPTH_TEST)
+        vao.render(moderngl.LINES_ADJACENCY, vertices=count)
 
     def forget(self, mesh) -> None:
         """Release the edge buffers made for ``mesh``."""
+        self._crossings_of.pop(mesh)
         for vbo, ibo, vao, _ in (self._edges_of.pop(mesh) or {}).values():
             for part in (vao, vbo, ibo):
                 part.release()

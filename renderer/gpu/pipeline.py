@@ -260,7 +260,7 @@ class Renderer:
         if aa == "edge":
             from renderer.gpu.aa_edge import edge_targets
 
-            draw, resolve = edge_targets(ctx, self._framebuffers, size)
+            draw, resolve, _ = edge_targets(ctx, self._framebuffers, size)
         else:
             draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples if aa == "msaa" else 0)
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
@@ -306,11 +306,12 @@ class Renderer:
             passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
                         height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
         if "AA_EDGE" in feats:
-            from renderer.gpu.aa_edge import EdgeResolve
+            from renderer.gpu.aa_edge import EdgeResolve, edge_targets
 
             if self._edge_resolve is None:
                 self._edge_resolve = EdgeResolve(self.ctx)
-            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle)
+            nearest = edge_targets(self.ctx, self._framebuffers, tuple(scene.output.size))[2]
+            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle, nearest=nearest)
         elif draw is not resolve:
             self.ctx.copy_framebuffer(resolve, draw)
         if "OUTLINE_SCREEN" in feats:
@@ -331,7 +332,8 @@ class Renderer:
 
         Returns ``position`` (H,W,3) world, ``normal`` (H,W,3) the final unit N (flipped toward the
         viewer), ``uv`` (H,W,2) = mesh uv x ``[style].uv_scale``, ``lighting`` and ``spec`` (H,W)
-        float32 (per fragment, with highlights), ``mask`` (H,W) bool, plus ``eye`` and ``light`` (vec4).
+        float32 (per fragment, with highlights), ``mask`` (H,W) bool, plus ``eye``, ``light`` (vec4) and
+        ``view_projection`` (4x4, clip = M [X, 1]: the framed camera the frame was drawn with).
         """
         import moderngl
 
@@ -350,7 +352,7 @@ class Renderer:
         return {"position": planes[0][..., :3].copy(), "mask": planes[0][..., 3] > 0.5,
                 "normal": planes[1][..., :3].copy(), "uv": planes[2][..., :2].copy(),
                 "lighting": planes[2][..., 2].copy(), "spec": planes[2][..., 3].copy(),
-                "eye": setup["eye"], "light": setup["light"]}
+                "eye": setup["eye"], "light": setup["light"], "view_projection": setup["view_projection"]}
 
     def make_current(self) -> None:
         """Make this renderer's context current (another context, e.g. a second renderer's, may have been)."""
