@@ -13,15 +13,19 @@ Steps of :func:`import_tones` (:mod:`.pipeline`, one function per step; each one
    tone (:func:`.calibrate.choose_sources`);
 5. remove wrap-around seams where the seam ratio is above 1.2
    (:func:`.seams.make_tileable`);
-6. calibrate each tone onto its target darkness with a monotone tone curve;
-   with ``nested=True`` (default) each tone is also composited under the
-   lighter one, so ink never disappears in a darker tone;
+6. calibrate each tone onto its target darkness with a monotone tone curve,
+   levelled by default (:mod:`.level`: the curve varies smoothly so the local ink
+   coverage is even and the tile tiles without bands); with ``nested=True``
+   (default) each tone is also composited under the lighter one, so ink never
+   disappears in a darker tone; a seam or stroke break calibration brings back
+   gets one cut shared by all tones;
 7. mip chain by area filtering (:func:`hatchgen.mips.box_chain`), optionally
    with contrast-preserving levels, then strictly increasing darkness is
    enforced at every level.
 
 :mod:`.degrade` simulates scans of clean tiles (tests, benchmark); :mod:`.continuity` measures
-stroke continuity across cuts and the wrap, and light falloff left in a tile.
+stroke continuity across cuts and the wrap, light falloff left in a tile, and a tile's stroke
+orientation (from its power spectrum).
 """
 from __future__ import annotations
 
