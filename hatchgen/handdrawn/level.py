@@ -43,8 +43,12 @@ def local_darkness(tile: np.ndarray, *, sigma: float = LEVEL_SIGMA) -> np.ndarra
     >>> round(float(cov.mean()), 4), bool(cov[:, 16].mean() > 0.4 > 0.1 > cov[:, 48].mean())
     (0.25, True)
     """
-    from scipy.ndimage import zoom
+    small, k = _coverage_reduced(tile, sigma)
+    return _upsample(small, k)
 
+
+def _coverage_reduced(tile: np.ndarray, sigma: float) -> tuple[np.ndarray, int]:
+    """(:func:`local_darkness` on the box-reduced copy, the reduction factor ``k``); ``k`` = 1: full size."""
     d = 1.0 - np.asarray(tile, dtype=np.float64)
     h, w = d.shape
     k = max(1, min(h, w) // _WORK_SIDE)
@@ -55,10 +59,14 @@ def local_darkness(tile: np.ndarray, *, sigma: float = LEVEL_SIGMA) -> np.ndarra
     kx = np.fft.rfftfreq(small.shape[1])[None, :]
     s = sigma * min(small.shape)
     gauss = np.exp(-2.0 * np.pi ** 2 * s ** 2 * (kx ** 2 + ky ** 2))
-    blurred = np.fft.irfft2(np.fft.rfft2(small) * gauss, s=small.shape)
-    if k == 1:
-        return blurred
-    return zoom(blurred, k, order=1, mode="grid-wrap", grid_mode=True)
+    return np.fft.irfft2(np.fft.rfft2(small) * gauss, s=small.shape), k
+
+
+def _upsample(small: np.ndarray, k: int) -> np.ndarray:
+    """Periodic bilinear interpolation of a box-reduced field back to ``k`` × its size (identity at 1)."""
+    from scipy.ndimage import zoom
+
+    return small if k == 1 else zoom(small, k, order=1, mode="grid-wrap", grid_mode=True)
 
 
 def _curve(f: np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -130,16 +138,18 @@ def level_tone(src: np.ndarray, target: float, *, s: float = 0.0, ceiling: np.nd
     field = np.full(f.shape, float(s))
     eps = 0.02
     plain = composite(field)
-    before = local_darkness(plain, sigma=sigma)
+    # the Newton steps are computed on the box-reduced coverage (smooth) and only they are brought back to
+    # full size: one interpolation per step instead of two, none for the reported spreads
+    before, k = _coverage_reduced(plain, sigma)
     cover = before
     for _ in range(steps):
-        slope = (local_darkness(composite(field + eps), sigma=sigma) - cover) / eps
+        slope = (_coverage_reduced(composite(field + eps), sigma)[0] - cover) / eps
         step = np.clip((target - cover) / np.maximum(slope, 0.05), -0.25, 0.25)
-        field = np.clip(field + step, -0.999, 0.999)
-        cover = local_darkness(composite(field), sigma=sigma)
+        field = np.clip(field + _upsample(step, k), -0.999, 0.999)
+        cover = _coverage_reduced(composite(field), sigma)[0]
     field = _offset(composite, field, target)
     out = composite(field)
-    after = local_darkness(out, sigma=sigma)
+    after = _coverage_reduced(out, sigma)[0]
     return out, {"field": [round(float(field.min()), 4), round(float(field.max()), 4)],
                  "gradient_before": round(float(np.abs(tile_gradient(plain)).max()), 4),
                  "gradient_after": round(float(np.abs(tile_gradient(out)).max()), 4),

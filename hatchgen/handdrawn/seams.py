@@ -38,36 +38,69 @@ def seam_ratio(tile: np.ndarray) -> float:
     return float(max(ratio_x, ratio_y))
 
 
-def _closed_min_cut(cost: np.ndarray) -> np.ndarray:
-    """Per-row column of the cheapest 8-connected top-to-bottom path that ends where it starts.
+#: a cut band wider than this is searched coarse to fine (:func:`_closed_min_cut`); 256² tiles never are
+EXACT_CUT_WIDTH = 64
 
-    ``cost`` is (rows, width). The path wraps vertically (row 0 follows the last
-    row), so a tile cut along it stays tileable.
+
+def _closed_path(cost: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """Per-row column of the cheapest 8-connected closed top-to-bottom path starting in one of ``starts``.
+
+    Exact over those starts: O(rows × len(starts) × width). The path wraps vertically (row 0
+    follows the last row, the last row's column is within one of the first's).
     """
     rows, width = cost.shape
     big = 1e18
-    # acc[s, c]: cheapest path starting at column s in row 0 and reaching column c
-    acc = np.full((width, width), big)
-    acc[np.arange(width), np.arange(width)] = cost[0]
-    back = np.zeros((rows, width, width), dtype=np.int8)
+    # acc[i, c]: cheapest path starting at column starts[i] in row 0 and reaching column c
+    acc = np.full((len(starts), width), big)
+    acc[np.arange(len(starts)), starts] = cost[0, starts]
+    back = np.zeros((rows, len(starts), width), dtype=np.int8)
     for r in range(1, rows):
-        left = np.concatenate([np.full((width, 1), big), acc[:, :-1]], axis=1)
-        right = np.concatenate([acc[:, 1:], np.full((width, 1), big)], axis=1)
+        left = np.concatenate([np.full((len(starts), 1), big), acc[:, :-1]], axis=1)
+        right = np.concatenate([acc[:, 1:], np.full((len(starts), 1), big)], axis=1)
         stack = np.stack([left, acc, right])          # predecessor column c-1, c, c+1
         choice = np.argmin(stack, axis=0)
         acc = np.take_along_axis(stack, choice[None], axis=0)[0] + cost[r][None, :]
         back[r] = choice.astype(np.int8) - 1
     # close the loop: last row's column within one of the start column
-    best, best_s, best_c = big, 0, 0
-    for s in range(width):
+    best, best_i, best_c = big, 0, 0
+    for i, s in enumerate(starts):
         for c in (s - 1, s, s + 1):
-            if 0 <= c < width and acc[s, c] < best:
-                best, best_s, best_c = acc[s, c], s, c
+            if 0 <= c < width and acc[i, c] < best:
+                best, best_i, best_c = acc[i, c], i, c
     path = np.zeros(rows, dtype=np.int64)
     path[-1] = best_c
     for r in range(rows - 1, 0, -1):
-        path[r - 1] = path[r] + back[r, best_s, path[r]]
+        path[r - 1] = path[r] + back[r, best_i, path[r]]
     return path
+
+
+def _closed_min_cut(cost: np.ndarray) -> np.ndarray:
+    """Per-row column of the cheapest 8-connected top-to-bottom path that ends where it starts.
+
+    ``cost`` is (rows, width). The path wraps vertically (row 0 follows the last
+    row), so a tile cut along it stays tileable. Up to ``EXACT_CUT_WIDTH`` columns every start
+    column is tried (exact, O(rows × width²)); a wider band is box-reduced by ``k`` (at most
+    ``EXACT_CUT_WIDTH`` columns), its closed cut found exactly there, and the full-size cut is then
+    the exact one among the 3k start columns around the coarse cut's start: O(rows × 3k × width),
+    so the cost grows linearly with the band, not with its square.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cost = np.ones((6, 5)); cost[:, 3] = 0.0
+    >>> _closed_min_cut(cost).tolist()
+    [3, 3, 3, 3, 3, 3]
+    """
+    rows, width = cost.shape
+    if width <= EXACT_CUT_WIDTH:
+        return _closed_path(cost, np.arange(width))
+    k = -(-width // EXACT_CUT_WIDTH)
+    pad = (-rows % k, -width % k)
+    coarse = np.pad(cost, ((0, pad[0]), (0, pad[1])), mode="edge")
+    coarse = coarse.reshape(coarse.shape[0] // k, k, coarse.shape[1] // k, k).mean(axis=(1, 3))
+    c0 = int(_closed_path(coarse, np.arange(coarse.shape[1]))[0])
+    starts = np.arange(max(0, (c0 - 1) * k), min(width, (c0 + 2) * k))
+    return _closed_path(cost, starts)
 
 
 def _replacement_columns(f: np.ndarray, a: np.ndarray, band: int, keep: int, replacement: str,
