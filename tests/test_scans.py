@@ -170,11 +170,12 @@ def test_levelling_removes_a_density_gradient_and_keeps_targets_nesting_and_stro
     assert edges(levelled) >= 0.97 * edges(plain)            # strokes stay as crisp (no greyed ink)
 
 
-def test_level_tone_evens_coverage_under_a_ceiling():
+@pytest.mark.parametrize("side", [128, 512])     # 512: Newton steps on the 256² reduced coverage
+def test_level_tone_evens_coverage_under_a_ceiling(side):
     rng = np.random.default_rng(2)
-    ramp = np.cos(2 * np.pi * np.arange(128) / 128)[None, :] * 0.25
-    src = np.clip(rng.random((128, 128)) + ramp, 0, 1)
-    ceiling = np.where(rng.random((128, 128)) < 0.1, 0.0, 1.0)
+    ramp = np.cos(2 * np.pi * np.arange(side) / side)[None, :] * 0.25
+    src = np.clip(rng.random((side, side)) + ramp, 0, 1)
+    ceiling = np.where(rng.random((side, side)) < 0.1, 0.0, 1.0)
     out, info = level_tone(src, 0.5, ceiling=ceiling)
     assert (out <= ceiling).all() and abs(1 - out.mean() - 0.5) < 0.002
     assert info["spread_after"] < 0.25 * info["spread_before"] and info["gradient_after"] <= 0.02
@@ -190,3 +191,22 @@ def test_tile_orientation_reads_a_rotation_and_ignores_a_tone_curve(sets):
     assert abs(tile_orientation([levels_curve(t, 0.4) for t in tiles]) - base) < 0.1
     turned = [rotate(np.tile(t, (3, 3)), 1.5, order=3)[256:512, 256:512] for t in tiles]
     assert abs(tile_orientation(turned) - base - 1.5) < 0.3
+
+
+@pytest.mark.parametrize("width", [96, 170, 256])
+def test_a_wide_seam_cut_is_found_coarse_to_fine_closed_and_near_the_exact_cut(width):
+    from scipy.ndimage import gaussian_filter
+
+    from hatchgen.handdrawn.seams import closed_min_cut
+
+    rng = np.random.default_rng(width)
+    cost = gaussian_filter(rng.random((384, width)), 3, mode="wrap") * 10 + rng.random((384, width))
+    rows = np.arange(cost.shape[0])
+    exact = closed_min_cut(cost, exact_width=width)          # every start column tried
+    fast = closed_min_cut(cost)                              # coarse to fine: band wider than 64
+    for path in (exact, fast):
+        assert np.abs(np.diff(path)).max() <= 1 and abs(int(path[0]) - int(path[-1])) <= 1
+        assert path.min() >= 0 and path.max() < width
+    assert cost[rows, fast].sum() <= 1.01 * cost[rows, exact].sum()
+    flat = closed_min_cut(np.ones((8, width)))               # nothing to choose: still a closed path
+    assert abs(int(flat[0]) - int(flat[-1])) <= 1

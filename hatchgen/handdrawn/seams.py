@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["seam_ratio", "make_tileable", "resample_periodic", "PASS_MARGIN"]
+__all__ = ["seam_ratio", "make_tileable", "closed_min_cut", "EXACT_CUT_WIDTH", "resample_periodic", "PASS_MARGIN"]
 
 #: a quilting candidate is taken at once when its score (:func:`_candidate_score`) is at most this; else
 #: the best of all: the tone curve and nesting applied after the cut move the ink threshold a little
@@ -38,7 +38,7 @@ def seam_ratio(tile: np.ndarray) -> float:
     return float(max(ratio_x, ratio_y))
 
 
-#: a cut band wider than this is searched coarse to fine (:func:`_closed_min_cut`); 256² tiles never are
+#: a cut band wider than this is searched coarse to fine (:func:`closed_min_cut`); the bands of 256² tiles never are
 EXACT_CUT_WIDTH = 64
 
 
@@ -74,27 +74,38 @@ def _closed_path(cost: np.ndarray, starts: np.ndarray) -> np.ndarray:
     return path
 
 
-def _closed_min_cut(cost: np.ndarray) -> np.ndarray:
+def closed_min_cut(cost: np.ndarray, *, exact_width: int = EXACT_CUT_WIDTH) -> np.ndarray:
     """Per-row column of the cheapest 8-connected top-to-bottom path that ends where it starts.
 
-    ``cost`` is (rows, width). The path wraps vertically (row 0 follows the last
-    row), so a tile cut along it stays tileable. Up to ``EXACT_CUT_WIDTH`` columns every start
-    column is tried (exact, O(rows × width²)); a wider band is box-reduced by ``k`` (at most
-    ``EXACT_CUT_WIDTH`` columns), its closed cut found exactly there, and the full-size cut is then
-    the exact one among the 3k start columns around the coarse cut's start: O(rows × 3k × width),
-    so the cost grows linearly with the band, not with its square.
+    The path wraps vertically (row 0 follows the last row), so a tile cut along it stays tileable.
+    Up to ``exact_width`` columns every start column is tried (exact, O(rows × width²)); a wider
+    band is box-reduced by ``k`` in both directions (to at most ``exact_width`` columns), its closed
+    cut is found exactly there, and the full-size cut is the exact one among the 3k start columns
+    around the coarse cut's start: O(rows × 3k × width), linear in the band, not quadratic.
+
+    Parameters
+    ----------
+    cost : ndarray
+        (rows, width) non-negative cost of cutting through each pixel.
+    exact_width : int
+        Widest band searched exactly.
+
+    Returns
+    -------
+    ndarray
+        (rows,) int64: the column of the cut in each row.
 
     Examples
     --------
     >>> import numpy as np
     >>> cost = np.ones((6, 5)); cost[:, 3] = 0.0
-    >>> _closed_min_cut(cost).tolist()
+    >>> closed_min_cut(cost).tolist()
     [3, 3, 3, 3, 3, 3]
     """
     rows, width = cost.shape
-    if width <= EXACT_CUT_WIDTH:
+    if width <= exact_width:
         return _closed_path(cost, np.arange(width))
-    k = -(-width // EXACT_CUT_WIDTH)
+    k = -(-width // exact_width)
     pad = (-rows % k, -width % k)
     coarse = np.pad(cost, ((0, pad[0]), (0, pad[1])), mode="edge")
     coarse = coarse.reshape(coarse.shape[0] // k, k, coarse.shape[1] // k, k).mean(axis=(1, 3))
@@ -145,8 +156,8 @@ def _quilt(f: np.ndarray, a: np.ndarray, k: int, band: int, feather: float, keep
     cost[:, :keep] += 1e6
     cost[:, band - keep: band + keep] += 1e6
     cost[:, 2 * band - keep:] += 1e6
-    left = _closed_min_cut(cost[:, : band])                # switch a -> b
-    right = _closed_min_cut(cost[:, band:]) + band         # switch b -> a
+    left = closed_min_cut(cost[:, : band])                # switch a -> b
+    right = closed_min_cut(cost[:, band:]) + band         # switch b -> a
     cols = np.arange(2 * band)[None, :]
     # weight of b: 1 between the cuts, a linear feather of ``feather`` pixels across each cut
     w_left = np.clip((cols - left[:, None]) / feather + 0.5, 0.0, 1.0)
