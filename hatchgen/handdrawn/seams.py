@@ -151,7 +151,8 @@ def _replacement_columns(f: np.ndarray, a: np.ndarray, band: int, keep: int, rep
 
 def _quilt(f: np.ndarray, a: np.ndarray, k: int, band: int, feather: float, keep: int):
     """The stack with the wrap band replaced by the band around column ``k``; (stack, (left, right) cuts)."""
-    b = np.roll(f, band - k, axis=2)[:, :, : 2 * band]
+    n = f.shape[2]
+    b = f[:, :, (np.arange(2 * band) + k - band) % n]     # the band around column k (no copy of the stack)
     cost = ((a - b) ** 2).sum(axis=0)
     cost[:, :keep] += 1e6
     cost[:, band - keep: band + keep] += 1e6
@@ -163,10 +164,9 @@ def _quilt(f: np.ndarray, a: np.ndarray, k: int, band: int, feather: float, keep
     w_left = np.clip((cols - left[:, None]) / feather + 0.5, 0.0, 1.0)
     w_right = np.clip((right[:, None] - cols) / feather + 0.5, 0.0, 1.0)
     wb = np.minimum(w_left, w_right)[None]
-    out = np.roll(f, band, axis=2).copy()
-    out[:, :, : 2 * band] = a * (1.0 - wb) + b * wb
-    n = f.shape[2]
-    return np.roll(out, -band, axis=2), [((p - band) % n).astype(np.int64) for p in (left, right)]
+    out = f.copy()
+    out[:, :, (np.arange(2 * band) - band) % n] = a * (1.0 - wb) + b * wb
+    return out, [((p - band) % n).astype(np.int64) for p in (left, right)]
 
 
 def _candidate_score(f, out, paths, band, feather, seam_bound):
@@ -201,7 +201,7 @@ def _fix_vertical_seam(f: np.ndarray, band: int, feather: float, cuts: list | No
     switched-to side) in the tile's own coordinates. ``preview`` (stack -> stack) is applied before
     measuring: the candidates are judged as they will look after it (e.g. the tone's calibration curve).
     """
-    a = np.roll(f, band, axis=2)[:, :, : 2 * band]         # the band around the wrap, seam in the middle
+    a = f[:, :, (np.arange(2 * band) - band) % f.shape[2]]   # the band around the wrap, seam in the middle
     keep = int(np.ceil(feather / 2)) + 1                    # keep the feathered cuts inside each half band
     best = None
     for k in _replacement_columns(f, a, band, keep, replacement):
