@@ -5,12 +5,15 @@ Usage (repository root)::
     .venv/bin/python bench/bench_scans.py suite --cases 12 --out bench/results
     .venv/bin/python bench/bench_scans.py time --side 1024 --repeat 3 --out bench/results
     .venv/bin/python bench/bench_scans.py level --out bench/results
+    .venv/bin/python bench/bench_scans.py time-raw --side 1024 --repeat 1 --out bench/results
 
 ``suite`` degrades each clean set (shipped pencil and comic, hatchgen crosshatch) with ``--cases``
 seeded random scanner settings (:func:`hatchgen.handdrawn.degrade.random_case`, plus the hardest
 corner case) and writes every figure of :func:`hatchgen.handdrawn.scan_checks.compare_imports`.
 ``time`` times the import of a 6-image scan set of ``--side``² with the clean-up (and levelling) on and off, in one run
-(interleaved, median of ``--repeat``). ``level`` compares ways of levelling a tile's low-frequency
+(interleaved, median of ``--repeat``). ``time-raw`` times the same set with the clean-up off and the
+levelling on (``--no-flat-field --no-deskew --no-crop-border``: the raw scan, lid and frame kept, whose
+levelled tones need the shared cut after calibration: the combination that was slowest). ``level`` compares ways of levelling a tile's low-frequency
 darkness on each clean set, as drawn and drawn unevenly (darkness × 1 ± 0.3 across the tile), tone by
 tone (no nesting): one global curve (no levelling), a gain on darkness (× mean / local coverage, after
 the global curve) and the shipped smoothly varying curve (``calibrate_tone(..., level=True)``);
@@ -82,6 +85,25 @@ def run_time(side: int, repeat: int) -> dict:
             "ratio_on_off": round(statistics.median(on) / statistics.median(off), 3)}
 
 
+def run_time_raw(side: int, repeat: int) -> dict:
+    from hatchgen.handdrawn import import_tones
+    from hatchgen.handdrawn.degrade import simulate_set
+    from hatchgen.handdrawn.scan_checks import source_sets
+    from hatchgen.handdrawn.seams import resample_periodic
+    from hatchgen.names import PRESET
+
+    tiles = [resample_periodic(t, side) for t in source_sets(256)[PRESET.pencil]]
+    scans = simulate_set(tiles, dict(HARDEST, frame=side // 10, lid=side // 25))
+    runs = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        _, report = import_tones(scans, tones=5, size=side, flat_field=False, deskew=False, crop_border=False)
+        runs.append(time.perf_counter() - t0)
+    return {"side": side, "images": len(scans), "repeat": repeat,
+            "flags": "--no-flat-field --no-deskew --no-crop-border", "runs_s": [round(x, 3) for x in runs],
+            "median_s": round(statistics.median(runs), 3), "fixed": report["fixed"]}
+
+
 def _gain_level(tile, rounds: int = 4):
     """The alternative measured against: darkness × (tile mean / local coverage), a few rounds."""
     import numpy as np
@@ -129,20 +151,21 @@ def run_level(side: int = 256) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["suite", "time", "level"])
+    p.add_argument("what", choices=["suite", "time", "time-raw", "level"])
     p.add_argument("--cases", type=int, default=12)
     p.add_argument("--side", type=int, default=1024)
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--out", default="bench/results")
     args = p.parse_args(argv)
     runs = {"suite": lambda: run_suite(args.cases), "time": lambda: run_time(args.side, args.repeat),
+            "time-raw": lambda: run_time_raw(args.side, args.repeat),
             "level": run_level}
     result = runs[args.what]()
     stamp = datetime.datetime.now(datetime.timezone.utc)
     result = {"date": stamp.strftime("%Y-%m-%d %H:%M UTC"), "cpu": cpu_name(), "python": platform.python_version(),
               "command": "bench/bench_scans.py " + " ".join(argv if argv is not None else sys.argv[1:]),
               **result}
-    out = Path(args.out) / f"scans_{args.what}_{stamp.strftime('%Y%m%d')}.json"
+    out = Path(args.out) / f"scans_{args.what.replace('-', '_')}_{stamp.strftime('%Y%m%d')}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1) + "\n")
     print(json.dumps({k: v for k, v in result.items() if k != "rows"}, indent=1))
