@@ -27,29 +27,43 @@ float eye_depth(float window) {
     return 2.0 * uNear * uFar / (uFar + uNear - ndc * (uFar - uNear));
 }
 
-// the colours of the two sides of the edge near its point `foot` (fetching each of the 3 x 3 pixels once):
-// (faces' side, open side), each `fallback` where no pixel centre lies on it
-void side_colours(ivec2 p, vec2 foot, vec4 fallback, out vec4 faces, out vec4 away) {
+// one tap of side_colours: colour c whose centre lies `beyond` px on the faces' side, Gaussian weight g
+void tap(vec4 c, float beyond, float g, inout vec4 sum_faces, inout float total_faces, inout vec4 sum_away,
+         inout float total_away) {
+    float s = beyond / uSideFade;
+    float wf = clamp(s, 0.0, 1.0) * g, wa = clamp(-s, 0.0, 1.0) * g;
+    sum_faces += wf * c;
+    total_faces += wf;
+    sum_away += wa * c;
+    total_away += wa;
+}
+
+// the colours of the two sides of the edge near its point `foot` (fetching each of the 3 x 3 pixels once, this
+// pixel's own colour `own` being the centre one): (faces' side, open side), each `own` where no pixel centre lies
+// on it. The Gaussian is separable: its weight at a tap is the product of one per column and one per row (six
+// exp2 for nine taps); the side fade is one division per tap, shared by both sides.
+void side_colours(ivec2 p, vec2 foot, vec4 own, out vec4 faces, out vec4 away) {
     vec4 sum_faces = vec4(0.0), sum_away = vec4(0.0);
     float total_faces = 0.0, total_away = 0.0;
     ivec2 hi = textureSize(uColor, 0) - 1;
-    for (int dy = -1; dy <= 1; dy++) {
-        for (int dx = -1; dx <= 1; dx++) {
-            ivec2 t = clamp(p + ivec2(dx, dy), ivec2(0), hi);
-            vec2 centre = vec2(t) + 0.5;
-            float beyond = dot(aaLine.xy, centre) + aaLine.z;
-            vec2 r = centre - foot;
-            float g = exp2(dot(r, r) * uFalloff);
-            vec4 c = texelFetch(uColor, t, 0);
-            float wf = clamp(beyond / uSideFade, 0.0, 1.0) * g, wa = clamp(-beyond / uSideFade, 0.0, 1.0) * g;
-            sum_faces += wf * c;
-            total_faces += wf;
-            sum_away += wa * c;
-            total_away += wa;
-        }
-    }
-    faces = total_faces > 0.0 ? sum_faces / total_faces : fallback;
-    away = total_away > 0.0 ? sum_away / total_away : fallback;
+    ivec2 lo_t = max(p - 1, ivec2(0)), hi_t = min(p + 1, hi);
+    ivec3 tx = ivec3(lo_t.x, p.x, hi_t.x), ty = ivec3(lo_t.y, p.y, hi_t.y);
+    vec3 cx = vec3(tx) + 0.5, cy = vec3(ty) + 0.5;
+    vec3 rx = cx - foot.x, ry = cy - foot.y;
+    vec3 gx = exp2(rx * rx * uFalloff), gy = exp2(ry * ry * uFalloff);
+    vec3 bx = aaLine.x * cx, by = aaLine.y * cy + aaLine.z;
+    // unrolled by hand (llvmpipe runs a loop with per-lane masks)
+    tap(texelFetch(uColor, ivec2(tx.x, ty.x), 0), bx.x + by.x, gx.x * gy.x, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.y, ty.x), 0), bx.y + by.x, gx.y * gy.x, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.z, ty.x), 0), bx.z + by.x, gx.z * gy.x, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.x, ty.y), 0), bx.x + by.y, gx.x * gy.y, sum_faces, total_faces, sum_away, total_away);
+    tap(own, bx.y + by.y, gx.y * gy.y, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.z, ty.y), 0), bx.z + by.y, gx.z * gy.y, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.x, ty.z), 0), bx.x + by.z, gx.x * gy.z, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.y, ty.z), 0), bx.y + by.z, gx.y * gy.z, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.z, ty.z), 0), bx.z + by.z, gx.z * gy.z, sum_faces, total_faces, sum_away, total_away);
+    faces = total_faces > 0.0 ? sum_faces / total_faces : own;
+    away = total_away > 0.0 ? sum_away / total_away : own;
 }
 
 void main() {
