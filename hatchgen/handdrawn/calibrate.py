@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .curve import levels_curve
+
 __all__ = ["darkness", "levels_curve", "calibrate_tone", "choose_sources", "nesting_loss",
            "enforce_level_order", "contrast_levels", "BLURS", "TOLERANCE"]
 
@@ -30,23 +32,6 @@ def darkness(tile: np.ndarray) -> float:
     0.5
     """
     return 1.0 - float(np.mean(tile, dtype=np.float64))
-
-
-def levels_curve(tile: np.ndarray, s: float) -> np.ndarray:
-    """Apply the monotone piecewise-linear curve with parameter ``s`` in [-1, 1].
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> v = np.array([0.0, 0.25, 0.5, 1.0])
-    >>> levels_curve(v, -0.5).tolist(), levels_curve(v, 0.5).tolist()
-    ([0.0, 0.5, 1.0, 1.0], [0.0, 0.0, 0.0, 1.0])
-    """
-    s = float(np.clip(s, -0.999, 0.999))
-    f = np.asarray(tile, dtype=np.float64)
-    if s < 0:
-        return np.clip(f / (1.0 + s), 0.0, 1.0)
-    return np.clip((f - s) / (1.0 - s), 0.0, 1.0)
 
 
 def _blur(tile: np.ndarray, sigma: float) -> np.ndarray:

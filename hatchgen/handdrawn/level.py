@@ -5,7 +5,7 @@ flat-field leaves of a scanner's falloff adds to it. Tiled, such a tile shows a 
 tile edge (the artifact a tone texture exists to avoid). Levelling measures the *local ink coverage*
 (the darkness blurred by a periodic Gaussian of ``LEVEL_SIGMA`` × the tile side, so the estimate wraps
 like the tile) and moves each pixel's tone curve so the local coverage equals the tile's target
-everywhere. The curve is the calibration's own "levels" curve (:func:`.calibrate.levels_curve`) with
+everywhere. The curve is the calibration's own "levels" curve (:func:`.curve.levels_curve`) with
 a smoothly varying parameter: strokes get a little thinner where the drawing is dense and a little
 thicker where it is sparse; their shapes and their sharpness stay (a gain on darkness was tried and
 dropped: it greys solid ink where the drawing is dense and cannot darken solid ink where it is
@@ -21,6 +21,10 @@ tone) the levelled tile is the composite ``min(curve(tile), ceiling)``, so nesti
 from __future__ import annotations
 
 import numpy as np
+
+from hatchgen.pixels import block_mean
+
+from .curve import levels_curve
 
 __all__ = ["local_darkness", "level_tone", "LEVEL_SIGMA", "LEVEL_GRADIENT"]
 
@@ -54,7 +58,7 @@ def _coverage_reduced(tile: np.ndarray, sigma: float) -> tuple[np.ndarray, int]:
     k = max(1, min(h, w) // _WORK_SIDE)
     while h % k or w % k:
         k -= 1
-    small = d.reshape(h // k, k, w // k, k).mean(axis=(1, 3)) if k > 1 else d
+    small = block_mean(d, k) if k > 1 else d
     ky = np.fft.fftfreq(small.shape[0])[:, None]
     kx = np.fft.rfftfreq(small.shape[1])[None, :]
     s = sigma * min(small.shape)
@@ -67,14 +71,6 @@ def _upsample(small: np.ndarray, k: int) -> np.ndarray:
     from scipy.ndimage import zoom
 
     return small if k == 1 else zoom(small, k, order=1, mode="grid-wrap", grid_mode=True)
-
-
-def _curve(f: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """:func:`.calibrate.levels_curve` with a per-pixel parameter ``s``: ``(f − max(s, 0)) / (1 − |s|)``."""
-    s = np.clip(s, -0.999, 0.999)
-    out = f - np.maximum(s, 0.0)
-    out /= 1.0 - np.abs(s)
-    return np.clip(out, 0.0, 1.0, out=out)
 
 
 def _offset(composite, field: np.ndarray, target: float) -> np.ndarray:
@@ -130,7 +126,7 @@ def level_tone(src: np.ndarray, target: float, *, s: float = 0.0, ceiling: np.nd
     f = np.asarray(src, dtype=np.float64)
 
     def composite(field):
-        out = _curve(f, field)
+        out = levels_curve(f, field)
         return out if ceiling is None else np.minimum(out, ceiling)
 
     from .continuity import tile_gradient

@@ -260,9 +260,10 @@ class Renderer:
         if aa == "edge":
             from renderer.gpu.aa_edge import edge_targets
 
-            draw, resolve, _ = edge_targets(ctx, self._framebuffers, size)
+            draw, resolve, nearest = edge_targets(ctx, self._framebuffers, size)
         else:
             draw, resolve = frame.color_targets(ctx, self._framebuffers, size, samples if aa == "msaa" else 0)
+            nearest = None
         frame.begin(ctx, draw, size, (*scene.output.background, 1.0))
         for part_scene, first, count in items:
             fragment = part_scene.style.shader
@@ -274,7 +275,7 @@ class Renderer:
                 vao.render(moderngl.TRIANGLES, vertices=total if count is None else count, first=first)
             finally:
                 ctx.wireframe = False
-        self._frame_passes(scene, mesh, setup, draw, resolve)
+        self._frame_passes(scene, mesh, setup, draw, resolve, nearest)
         return resolve
 
     def _draw_items(self, scene: Scene, mesh) -> tuple:
@@ -291,8 +292,12 @@ class Renderer:
         base = scene.part("")
         return order, [(scenes.get(group, base), first, count) for group, first, count in ranges]
 
-    def _frame_passes(self, scene: Scene, mesh, setup: dict, draw, resolve):
-        """Whole-frame passes the scene asks for: hull outline (before the MSAA or edge resolve), screen edges, paper."""
+    def _frame_passes(self, scene: Scene, mesh, setup: dict, draw, resolve, nearest=None):
+        """Whole-frame passes the scene asks for: hull outline (before the MSAA or edge resolve), screen edges, paper.
+
+        ``nearest``: the edge-AA target with its own depth buffer (:func:`renderer.gpu.aa_edge.edge_targets`), for
+        a scene with edge AA.
+        """
         feats = effects(scene)
         st = scene.style
         passes = None
@@ -306,11 +311,10 @@ class Renderer:
             passes.hull(self._vao, mesh, setup=setup, width_px=st.outline_width, fov=scene.camera.fov,
                         height=scene.output.size[1], ink=st.ink, crease_angle=st.crease_angle)
         if "AA_EDGE" in feats:
-            from renderer.gpu.aa_edge import EdgeResolve, edge_targets
+            from renderer.gpu.aa_edge import EdgeResolve
 
             if self._edge_resolve is None:
                 self._edge_resolve = EdgeResolve(self.ctx)
-            nearest = edge_targets(self.ctx, self._framebuffers, tuple(scene.output.size))[2]
             self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle, nearest=nearest)
         elif draw is not resolve:
             self.ctx.copy_framebuffer(resolve, draw)
