@@ -8,7 +8,10 @@ it to the output and draws the mesh's edges once more (GL_LINES_ADJACENCY,
 seams and part boundaries, marked in the index buffer; and the curves where
 parts pierce each other, :func:`renderer.meshes.intersections.part_crossings`,
 computed once per mesh and appended by :func:`with_crossings`) as thin
-screen-space quads. ``shaders/aa_edge.frag`` gives each pixel the edge crosses
+screen-space quads. Each frame first drops on the CPU the edges that cannot be
+silhouettes from this eye (:mod:`renderer.gpu.aa_prefilter`, a conservative
+superset of what the geometry stage keeps: the image is the same), so the vertex
+and geometry stages run over a few hundred edges instead of every mesh edge. ``shaders/aa_edge.frag`` gives each pixel the edge crosses
 the mix of the edge's two sides by the exact area the edge cuts from the pixel
 square (:func:`box_coverage`); each side's colour is a Gaussian-weighted mean
 of the 3 x 3 pixels on that side, faded in from the edge, so it changes
@@ -29,11 +32,16 @@ import math
 
 import numpy as np
 
+from renderer.gpu.aa_prefilter import edge_planes, silhouette_rows
 from renderer.gpu.cache import PerObject
 from renderer.gpu.shaderlib import compose
 from renderer.meshes.intersections import part_crossings
 
-__all__ = ["box_coverage", "feature_edges", "with_crossings", "edge_targets", "EdgeResolve"]
+__all__ = ["box_coverage", "feature_edges", "with_crossings", "edge_targets", "EdgeResolve", "GRAZING_MARGIN"]
+
+#: the prefilter keeps an edge whose apex may lie within this fraction of the image size of the edge line on
+#: screen: about ten times the float32 error of the geometry stage's screen-space test (a few 1e-6 of the size)
+GRAZING_MARGIN = 5e-5
 
 
 def box_coverage(normal, distance) -> np.ndarray:
@@ -159,12 +167,19 @@ def edge_targets(ctx, cache: dict, size: tuple) -> tuple:
 
 
 class EdgeResolve:
-    """The edge pass of one context: its program and, per mesh, position and feature-edge buffers."""
+    """The edge pass of one context: its program and, per mesh, position and feature-edge buffers.
 
-    def __init__(self, ctx):
+    With ``prefilter`` (the default) each frame draws only the rows
+    :func:`renderer.gpu.aa_prefilter.silhouette_rows` keeps (static features and possible
+    silhouettes, written to a dynamic index buffer); without, every edge of the mesh (the same
+    image: the geometry stage decides either way).
+    """
+
+    def __init__(self, ctx, *, prefilter: bool = True):
         self.ctx = ctx
+        self.prefilter = prefilter
         self._program_object = None
-        self._edges_of = PerObject()   # mesh -> {crease angle: (vbo, ibo, vao, index count)}
+        self._edges_of = PerObject()   # mesh -> {crease angle: (vbo, ibo, vao, rows, planes or None)}
         self._crossings_of = PerObject()   # mesh -> (S, 2, 3) segments where its parts pierce each other
 
     def _program(self):
@@ -176,7 +191,10 @@ class EdgeResolve:
         return self._program_object
 
     def _edges(self, mesh, crease_angle: float):
-        """VAO and index count of the mesh's edges (built once per mesh and crease angle)."""
+        """``(vbo, ibo, vao, rows, planes)`` of the mesh's edges (built once per mesh and crease angle).
+
+        ``rows``: the ``(E, 4)`` index rows; ``planes``: their :func:`edge_planes` (with the prefilter).
+        """
         per_angle = self._edges_of.get(mesh, dict)
         key = float(crease_angle)
         if key not in per_angle:
@@ -188,11 +206,27 @@ class EdgeResolve:
             positions, index = with_crossings(mesh.positions, index, self._crossings_of.get(
                 mesh, lambda: part_crossings(mesh.positions, mesh.faces, group)))
             vbo = self.ctx.buffer(np.ascontiguousarray(positions, np.float32).tobytes())
-            ibo = self.ctx.buffer(index.tobytes())
+            ibo = (self.ctx.buffer(index.tobytes(), dynamic=self.prefilter) if index.size
+                   else self.ctx.buffer(reserve=16))   # a mesh without edges: GL buffers cannot be empty
             vao = self.ctx.vertex_array(self._program(), [(vbo, "3f", "in_position")], index_buffer=ibo,
                                         index_element_size=4)
-            per_angle[key] = (vbo, ibo, vao, int(index.size))
-        return per_angle[key][2], per_angle[key][3]
+            planes = edge_planes(positions, index) if self.prefilter else None
+            per_angle[key] = (vbo, ibo, vao, index, planes)
+        return per_angle[key]
+
+    def _rows_to_draw(self, edges, setup: dict, size: tuple) -> int:
+        """Index count to draw this frame; with the prefilter, the kept rows written into the index buffer."""
+        _, ibo, _, rows, planes = edges
+        if planes is None:
+            return int(rows.size)
+        projection = np.asarray(setup["projection"], np.float64)
+        scale = min(abs(projection[0, 0]) * size[0], abs(projection[1, 1]) * size[1]) / 2.0
+        keep = silhouette_rows(planes, setup["eye"], pixels_per_unit=scale, margin_px=GRAZING_MARGIN * max(size))
+        kept = rows.take(np.flatnonzero(keep), axis=0)
+        if kept.size:
+            ibo.orphan(rows.nbytes)   # a fresh store: no wait on a frame still reading the last rows
+            ibo.write(kept.tobytes())
+        return int(kept.size)
 
     def resolve(self, draw, target, mesh, *, setup: dict, crease_angle: float, nearest, depth_tolerance: float = 0.02,
                 side_fade: float = 0.5, sigma: float = 1.3, band: float = 1.0) -> None:
@@ -211,7 +245,8 @@ class EdgeResolve:
         ctx = self.ctx
         ctx.copy_framebuffer(target, draw)
         prog = self._program()
-        vao, count = self._edges(mesh, crease_angle)
+        edges = self._edges(mesh, crease_angle)
+        vao, count = edges[2], self._rows_to_draw(edges, setup, tuple(target.size))
         near, far = clip_planes(float(np.linalg.norm(setup["eye"])))
         draw.color_attachments[0].use(0)
         draw.depth_attachment.use(1)
@@ -225,12 +260,13 @@ class EdgeResolve:
         nearest.color_mask = (True, True, True, True)
         nearest.use()
         ctx.viewport = (0, 0) + tuple(target.size)
-        vao.render(moderngl.LINES_ADJACENCY, vertices=count)
+        if count:
+            vao.render(moderngl.LINES_ADJACENCY, vertices=count)
 
     def forget(self, mesh) -> None:
         """Release the edge buffers made for ``mesh``."""
         self._crossings_of.pop(mesh)
-        for vbo, ibo, vao, _ in (self._edges_of.pop(mesh) or {}).values():
+        for vbo, ibo, vao, *_ in (self._edges_of.pop(mesh) or {}).values():
             for part in (vao, vbo, ibo):
                 part.release()
 
@@ -242,9 +278,9 @@ class EdgeResolve:
 
     def release(self):
         for per_angle in self._edges_of.values():
-            for vbo, ibo, vao, _ in per_angle.values():
+            for vbo, ibo, vao, *_ in per_angle.values():
                 for part in (vao, vbo, ibo):
                     part.release()
         if self._program_object is not None:
             self._program_object.release()
-        self.__init__(self.ctx)
+        self.__init__(self.ctx, prefilter=self.prefilter)
