@@ -26,6 +26,8 @@ def main(argv=None) -> int:
     p.add_argument("--frames", type=int, default=9)
     p.add_argument("--out", default="bench/results")
     p.add_argument("--name", default="render_bench_aa_rows")
+    p.add_argument("--peer", action="store_true", help="also time pyrender (MSAA 4, readback, own process) "
+                   "right after the rows, and give pen-and-ink edge AA's speed-up over it")
     a = p.parse_args(argv)
     size = tuple(int(v) for v in a.size.lower().split("x"))
     with Renderer() as renderer:
@@ -33,10 +35,13 @@ def main(argv=None) -> int:
         rows = ba.aa_comparison(renderer, Truths(renderer), EdgeTruths(renderer), size=size, frames=a.frames,
                                 log=print)
     machine = {c: info[c] for c in ("renderer", "cpu", "gpu", "date")}
+    notes = ba.aa_notes(rows)
+    if a.peer:
+        notes.append(peer_note(rows, size=size, frames=a.frames))
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / f"{a.name}.csv", [{**r, **machine} for r in rows], columns=COLUMNS + list(machine))
-    notes = ba.aa_notes(rows) + [f"medians of {a.frames} frames after 2 warm-up frames, the nine configurations "
+    notes += [f"medians of {a.frames} frames after 2 warm-up frames, the nine configurations "
                                  "interleaved round by round; gpu_ms: GL timer query around the draw"]
     md = [machine_header(info, title=f"Edge AA vs MSAA 4, teapot {a.size}", notes=notes), "",
           markdown_table(rows, columns=COLUMNS)]
@@ -44,6 +49,19 @@ def main(argv=None) -> int:
     for n in notes:
         print(n)
     return 0
+
+
+def peer_note(rows, *, size, frames: int) -> str:
+    """pyrender's median frame at ``size`` against the pen-and-ink edge-AA row, as a sentence."""
+    from renderer.bench.costs import peer_ms
+
+    edge = next(r for r in rows if r["config"].startswith("penink") and "edge" in r["config"])
+    try:
+        peer = peer_ms(size=size, frames=frames)
+    except RuntimeError as exc:
+        return f"pyrender: not measured ({exc})"
+    return (f"pyrender {peer['version']} (MSAA 4, readback, own process) {peer['ms']:.2f} ms = "
+            f"{peer['ms'] / edge['total_ms']:.2f}x pen-and-ink edge AA ({edge['total_ms']:.2f} ms), same run")
 
 
 if __name__ == "__main__":
