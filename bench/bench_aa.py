@@ -54,8 +54,9 @@ def main(argv=None) -> int:
 def peer_note(rows, *, size, frames: int) -> str:
     """pyrender's median frame at ``size`` against the pen-and-ink edge-AA row, as a sentence."""
     from renderer.bench.costs import peer_ms
+    from renderer.scene.shaders import SHADER
 
-    edge = next(r for r in rows if r["config"].startswith("penink") and "edge" in r["config"])
+    edge = next(r for r in rows if r["config"].startswith(SHADER.penink) and "edge" in r["config"])
     try:
         peer = peer_ms(size=size, frames=frames)
     except RuntimeError as exc:
