@@ -23,30 +23,42 @@ COLUMNS = ["shader", "variant", "pass_cpu_ms", "pass_vs_first", "frame_ms", "min
 
 
 def parse_variant(text: str) -> tuple:
-    """``"name:key=value,key=value"`` -> ``(name, {key: value})`` (numbers as float, ``prefilter`` as bool).
+    """``"name:key=value,key=value"`` -> ``(name, {key: value})``: ``prefilter`` a bool, ``shaders`` a folder
+    holding the edge pass's stage files (``aa_edge.*`` and ``chunks/``, e.g. an older commit's ``shaders/``),
+    other values numbers.
 
     Examples
     --------
-    >>> parse_variant("narrow:band=0.5,prefilter=1")
-    ('narrow', {'band': 0.5, 'prefilter': True})
+    >>> parse_variant("narrow:band=0.5,prefilter=1,shaders=/tmp/old")
+    ('narrow', {'band': 0.5, 'prefilter': True, 'shaders': '/tmp/old'})
     """
     name, _, spec = text.partition(":")
     options = {}
     for item in filter(None, spec.split(",")):
         key, _, value = item.partition("=")
-        options[key] = bool(int(value)) if key == "prefilter" else float(value)
+        options[key] = bool(int(value)) if key == "prefilter" else value if key == "shaders" else float(value)
     return name, options
 
 
-def timed_resolve(log: list, **resolve_options):
+def timed_resolve(log: list, shaders=None, **resolve_options):
     """An EdgeResolve class whose resolve, while ``log`` ends with None, replaces it by its process CPU time.
 
     Timing finishes the GL work before the pass (the shading pass) and after it; otherwise the pass runs as it
-    does in a frame, its work queued with the shading pass's.
+    does in a frame, its work queued with the shading pass's. ``shaders``: a folder to compose the pass's stages
+    from instead of the package's.
     """
     from renderer.gpu.aa_edge import EdgeResolve
+    from renderer.gpu.programs import build_program
+    from renderer.gpu.shaderlib import compose
 
     class Timed(EdgeResolve):
+        def _program(self):
+            if shaders is None or self._program_object is not None:
+                return super()._program()
+            stages = [compose(f"aa_edge.{s}", root=Path(shaders)) for s in ("vert", "frag", "geom")]
+            self._program_object = build_program(self.ctx, *stages)
+            return self._program_object
+
         def resolve(self, *args, **kw):
             if not log or log[-1] is not None:
                 return super().resolve(*args, **{**kw, **resolve_options})

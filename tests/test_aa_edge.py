@@ -149,3 +149,26 @@ def test_edge_aa_changes_only_pixels_at_geometric_edges(renderer):
     changed = np.abs(images["edge"] - images["none"]).sum(axis=-1) > 0
     near_edge = geometric_edges(renderer, scenes["none"], radius=2)
     assert changed.sum() > 100 and (changed & ~near_edge).sum() == 0
+
+
+def _primitives(renderer, mesh, scene):
+    query = renderer.ctx.query(primitives=True)
+    with query:
+        renderer.render(scene, mesh=mesh)
+    return query.primitives
+
+
+def test_an_edge_hidden_all_along_emits_no_quad(renderer):
+    # a sheet at z = 1 fills the frame (its own edges lie outside it); a triangle at z = 0 behind it, or at z = 2
+    # in front: only the one in front gets quads for its three boundary edges (two triangles each)
+    sheet = np.array([[-5.0, -5, 1], [5, -5, 1], [-5, 5, 1], [5, 5, 1]])
+    scene = _scene("edge")
+
+    def mesh(z=None):
+        p = sheet if z is None else np.r_[sheet, [[-0.3, -0.2, z], [0.3, -0.2, z], [0.0, 0.3, z]]]
+        f = [[0, 1, 2], [2, 1, 3]] + ([] if z is None else [[4, 5, 6]])
+        return Mesh(p, np.tile([0.0, 0.0, 1.0], (len(p), 1)), np.zeros((len(p), 2)), np.array(f))
+
+    alone = _primitives(renderer, mesh(), scene)
+    assert _primitives(renderer, mesh(0.0), scene) - alone == 1          # its shading triangle only
+    assert _primitives(renderer, mesh(2.0), scene) - alone == 1 + 3 * 2   # and a quad per edge

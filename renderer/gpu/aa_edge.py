@@ -11,14 +11,20 @@ computed once per mesh and appended by :func:`with_crossings`) as thin
 screen-space quads. Each frame first drops on the CPU the edges that cannot be
 silhouettes from this eye (:mod:`renderer.gpu.aa_prefilter`, a conservative
 superset of what the geometry stage keeps: the image is the same), so the vertex
-and geometry stages run over a few hundred edges instead of every mesh edge. ``shaders/aa_edge.frag`` gives each pixel the edge crosses
-the mix of the edge's two sides by the exact area the edge cuts from the pixel
-square (:func:`box_coverage`); each side's colour is a Gaussian-weighted mean
-of the 3 x 3 pixels on that side, faded in from the edge, so it changes
-continuously as the edge moves (less flicker than taking one neighbour), and
-pixels up to ``band`` px further fade back to their own colour. Each pixel
-takes the nearest edge (a depth buffer holds the distance). Only the pixels
-along feature edges run it.
+and geometry stages run over a few hundred edges instead of every mesh edge; the
+geometry stage also drops an edge that the shading pass's depth hides all along
+(sampled along the edge every pixel or less, in rows 1 px apart across the
+pixels the fragment stage would test), so hidden contours cost no fragments.
+``shaders/aa_edge.frag`` gives each pixel the edge crosses the mix of the
+edge's two sides by the exact area the edge cuts from the pixel square
+(:func:`box_coverage`); each side's colour is a Gaussian-weighted mean of the
+3 x 3 pixels on that side, faded in from the edge, so it changes continuously
+as the edge moves (less flicker than taking one neighbour), and pixels up to
+``band`` px further fade back to their own colour. Each pixel takes the nearest
+edge (a depth buffer holds the distance). Only the pixels along visible feature
+edges run it; every per-edge constant of the fragment stage is computed once in
+the geometry stage (llvmpipe runs each fragment instruction for every pixel of
+the 4 x 4 blocks a quad touches, discarded or not).
 
 Examples
 --------
