@@ -26,7 +26,7 @@ uniform float uBand;
 out vec4 fragColor;
 
 // one tap of side_colours: colour c whose centre lies s side-fade widths on the faces' side, Gaussian weight g
-void tap(vec4 c, float s, float g, inout vec4 sum_faces, inout float total_faces, inout vec4 sum_away,
+void tap(vec3 c, float s, float g, inout vec3 sum_faces, inout float total_faces, inout vec3 sum_away,
          inout float total_away) {
     float wf = clamp(s, 0.0, 1.0) * g, wa = clamp(-s, 0.0, 1.0) * g;
     sum_faces += wf * c;
@@ -39,8 +39,8 @@ void tap(vec4 c, float s, float g, inout vec4 sum_faces, inout float total_faces
 // pixel's own colour `own` being the centre one): (faces' side, open side), each `own` where no pixel centre lies
 // on it. The Gaussian is separable: its weight at a tap is the product of one per column and one per row (six
 // exp2 for nine taps); the side fade is one division per tap, shared by both sides.
-void side_colours(ivec2 p, ivec2 hi, vec2 foot, vec4 own, out vec4 faces, out vec4 away) {
-    vec4 sum_faces = vec4(0.0), sum_away = vec4(0.0);
+void side_colours(ivec2 p, ivec2 hi, vec2 foot, vec3 own, out vec3 faces, out vec3 away) {
+    vec3 sum_faces = vec3(0.0), sum_away = vec3(0.0);
     float total_faces = 0.0, total_away = 0.0;
     ivec2 lo_t = max(p - 1, ivec2(0)), hi_t = min(p + 1, hi);
     ivec3 tx = ivec3(lo_t.x, p.x, hi_t.x), ty = ivec3(lo_t.y, p.y, hi_t.y);
@@ -49,15 +49,15 @@ void side_colours(ivec2 p, ivec2 hi, vec2 foot, vec4 own, out vec4 faces, out ve
     vec3 gx = exp2(rx * rx * uFalloff), gy = exp2(ry * ry * uFalloff);
     vec3 bx = aaFade.x * cx, by = aaFade.y * cy + aaFade.z;
     // unrolled by hand (llvmpipe runs a loop with per-lane masks)
-    tap(texelFetch(uColor, ivec2(tx.x, ty.x), 0), bx.x + by.x, gx.x * gy.x, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.y, ty.x), 0), bx.y + by.x, gx.y * gy.x, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.z, ty.x), 0), bx.z + by.x, gx.z * gy.x, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.x, ty.y), 0), bx.x + by.y, gx.x * gy.y, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.x, ty.x), 0).rgb, bx.x + by.x, gx.x * gy.x, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.y, ty.x), 0).rgb, bx.y + by.x, gx.y * gy.x, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.z, ty.x), 0).rgb, bx.z + by.x, gx.z * gy.x, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.x, ty.y), 0).rgb, bx.x + by.y, gx.x * gy.y, sum_faces, total_faces, sum_away, total_away);
     tap(own, bx.y + by.y, gx.y * gy.y, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.z, ty.y), 0), bx.z + by.y, gx.z * gy.y, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.x, ty.z), 0), bx.x + by.z, gx.x * gy.z, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.y, ty.z), 0), bx.y + by.z, gx.y * gy.z, sum_faces, total_faces, sum_away, total_away);
-    tap(texelFetch(uColor, ivec2(tx.z, ty.z), 0), bx.z + by.z, gx.z * gy.z, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.z, ty.y), 0).rgb, bx.z + by.y, gx.z * gy.y, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.x, ty.z), 0).rgb, bx.x + by.z, gx.x * gy.z, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.y, ty.z), 0).rgb, bx.y + by.z, gx.y * gy.z, sum_faces, total_faces, sum_away, total_away);
+    tap(texelFetch(uColor, ivec2(tx.z, ty.z), 0).rgb, bx.z + by.z, gx.z * gy.z, sum_faces, total_faces, sum_away, total_away);
     faces = total_faces > 0.0 ? sum_faces * (1.0 / total_faces) : own;
     away = total_away > 0.0 ? sum_away * (1.0 / total_away) : own;
 }
@@ -75,12 +75,13 @@ void main() {
     vec2 ap = gl_FragCoord.xy - aaSegment.xy;
     float h = clamp(dot(ap, aaAlong.xy) * aaAlong.z, 0.0, 1.0);
     gl_FragDepth = clamp(length(ap - aaAlong.xy * h) * 0.125, 0.0, 1.0);   // the nearest edge wins the pixel
-    vec4 own = texelFetch(uColor, p, 0);
+    vec4 own4 = texelFetch(uColor, p, 0);
+    vec3 own = own4.rgb;
     vec2 foot = gl_FragCoord.xy - d * n;
-    vec4 faces, away;
+    vec3 faces, away;
     side_colours(p, hi, foot, own, faces, away);
     float fade = clamp(abs(d) * (1.0 / reach), 0.0, 1.0);
     faces = d > 0.0 ? mix(faces, own, fade) : faces;
     away = d < 0.0 ? mix(away, own, fade) : away;
-    fragColor = mix(away, faces, inside);
+    fragColor = vec4(mix(away, faces, inside), own4.a);   // the alpha as shaded
 }
