@@ -42,7 +42,7 @@ float window_depth(float w) {
 // A sampled test, not a bound: an occluder's gap narrower than the spacing could hide a visible pixel.
 bool visible(vec2 a, vec2 d, vec2 n, float len, float reach, float hidden) {
     ivec2 hi = ivec2(uViewport) - 1;
-    int count = clamp(int(len) + 4, 2, 64);
+    int count = clamp(int(len) + 4, 2, 4096);   // every pixel or less along (a 4K frame's width)
     int rows = int(ceil(reach + 0.5));
     vec2 start = a - d + n * 0.5, step = d * ((len + 2.0) / float(count - 1));
     for (int j = 0; j < rows; j++) {

@@ -172,3 +172,19 @@ def test_an_edge_hidden_all_along_emits_no_quad(renderer):
     alone = _primitives(renderer, mesh(), scene)
     assert _primitives(renderer, mesh(0.0), scene) - alone == 1          # its shading triangle only
     assert _primitives(renderer, mesh(2.0), scene) - alone == 1 + 3 * 2   # and a quad per edge
+
+
+def test_a_long_edge_seen_through_a_narrow_gap_is_smoothed(renderer):
+    # two sheets at z = 1 leave a gap about 10 px wide at the frame's centre; behind them, at z = 0, a triangle
+    # whose long, nearly horizontal edge (about 2300 px on screen) crosses the gap: hidden everywhere but there
+    scene = parse_scene({"style": {"shader": "flat"}, "output": {"size": [160, 64], "aa": "edge", "samples": 4},
+                         "camera": {"theta": math.pi / 2, "phi": math.pi / 2, "r": 3.0}})
+    g = 0.114
+    p = np.array([[-9.0, -9, 1], [-g, -9, 1], [-9, 9, 1], [-g, 9, 1], [g, -9, 1], [9, -9, 1], [g, 9, 1], [9, 9, 1],
+                  [-40.0, -0.45, 0], [40.0, 0.75, 0], [0.0, -60.0, 0]])
+    f = np.array([[0, 1, 2], [2, 1, 3], [4, 5, 6], [6, 5, 7], [8, 10, 9]])
+    mesh = Mesh(p, np.tile([0.0, 0.0, 1.0], (len(p), 1)), np.zeros((len(p), 2)), f)
+    images = {aa: renderer.render(scene.replace(**{"output.aa": aa}), mesh=mesh).astype(int) for aa in ("edge", "none")}
+    changed = np.abs(images["edge"] - images["none"]).sum(axis=-1) > 0
+    middle = changed[:, 77:84]                       # columns at least 3 px from both sheets' edges
+    assert middle.sum() >= 4, middle.sum()           # the triangle's edge is smoothed in the gap
