@@ -188,3 +188,13 @@ def test_a_long_edge_seen_through_a_narrow_gap_is_smoothed(renderer):
     changed = np.abs(images["edge"] - images["none"]).sum(axis=-1) > 0
     middle = changed[:, 77:84]                       # columns at least 3 px from both sheets' edges
     assert middle.sum() >= 4, middle.sum()           # the triangle's edge is smoothed in the gap
+
+
+def test_edge_band_is_the_widest_of_the_scene_shaders():
+    from renderer.scene.effects import edge_band
+    from renderer.scene.shaders import REGISTRY
+
+    toon = parse_scene({"style": {"shader": "toon"}})
+    assert edge_band(toon) == REGISTRY["toon"].edge_band < REGISTRY["penink"].edge_band
+    with_penink_part = parse_scene({"style": {"shader": "toon"}, "parts": {"lid": {"shader": "penink"}}})
+    assert edge_band(with_penink_part) == REGISTRY["penink"].edge_band

@@ -35,7 +35,7 @@ from renderer.gpu.cache import PerObject
 from renderer.gpu.context import make_current
 from renderer.gpu.scene_textures import SceneTextures, TextureCache
 from renderer.scene import Scene, effects
-from renderer.scene.effects import aa_method
+from renderer.scene.effects import aa_method, edge_band
 from renderer.scene.shaders import REGISTRY, SHADER
 
 __all__ = ["Renderer", "render", "camera_setup", "renderer_or_new"]
@@ -315,7 +315,8 @@ class Renderer:
 
             if self._edge_resolve is None:
                 self._edge_resolve = EdgeResolve(self.ctx)
-            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle, nearest=nearest)
+            self._edge_resolve.resolve(draw, resolve, mesh, setup=setup, crease_angle=st.crease_angle, nearest=nearest,
+                                       band=edge_band(scene))
         elif draw is not resolve:
             self.ctx.copy_framebuffer(resolve, draw)
         if "OUTLINE_SCREEN" in feats:

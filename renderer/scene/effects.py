@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from renderer.scene.shaders import REGISTRY
 
-__all__ = ["effects", "aa_method"]
+__all__ = ["effects", "aa_method", "edge_band"]
 
 
 def aa_method(scene) -> str:
@@ -36,6 +36,21 @@ def aa_method(scene) -> str:
     if aa == "msaa" and scene.output.samples < 2:
         aa = "none"
     return aa
+
+
+def edge_band(scene) -> float:
+    """The edge resolve's fade band (px) for ``scene``: the widest ``edge_band`` of its shaders (parts included).
+
+    The pass draws the whole mesh at once, so a part drawn with pen-and-ink widens it for all.
+
+    Examples
+    --------
+    >>> from renderer.scene import parse_scene
+    >>> edge_band(parse_scene({})), edge_band(parse_scene({"style": {"shader": "toon"}}))
+    (1.0, 0.0)
+    """
+    shaders = {scene.style.shader} | {scene.part(p.name).style.shader for p in scene.parts}
+    return max(REGISTRY[s].edge_band for s in shaders)
 
 
 def effects(scene) -> frozenset:

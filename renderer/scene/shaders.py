@@ -77,6 +77,12 @@ class Shader:
         A ``[style].shader`` value (False: internal, the G-buffer).
     edge_aa : bool
         ``[output].aa = "auto"`` anti-aliases it with the edge resolve (its interior needs no supersampling).
+    edge_band : float
+        With the edge resolve: how far (px) beyond the pixels an edge crosses the pixels fade back to their own
+        colour. 0 (only the pixels the edge crosses) for smooth shading; pen-and-ink takes 1, the width at
+        which its strokes' turntable flicker stays below MSAA 4's (0.5 and 0.75 flicker more than MSAA 4
+        there). For toon and Phong, 0 has less error and edge_error than 1, flicker below MSAA 4's, and a
+        third of the pixels to shade (README, "Anti-aliasing").
     """
 
     name: str
@@ -89,6 +95,7 @@ class Shader:
     lines: bool = False
     selectable: bool = True
     edge_aa: bool = False
+    edge_band: float = 0.0
 
     def can(self, feature: str) -> bool:
         """Whether this shader can enable ``feature`` (one of the optional features above)."""
@@ -105,7 +112,7 @@ _REGISTRY = (
            features=("SILHOUETTES", "OUTLINE"),
            textures=(Texture("uDiffuseRamp", "ramp:diffuse"), Texture("uSpecularRamp", "ramp:specular", "HIGHLIGHTS"))),
     Shader("penink", "penink.frag", "pen-and-ink: tone atlas driven by the lighting", lit=True, edge_aa=True,
-           features=("SILHOUETTES", "OUTLINE", "ATLAS_MODES"),
+           edge_band=1.0, features=("SILHOUETTES", "OUTLINE", "ATLAS_MODES"),
            textures=(Texture("uAtlas", "atlas:packed", "MODE_ARRAY"), Texture("uThreshold", "atlas:threshold", "MODE_THRESHOLD"),
                      Texture("uStrip", "atlas:strip", "MODE_SEED"))),
     Shader("wireframe", "ink.frag", "wireframe lines in the ink colour", lines=True),
