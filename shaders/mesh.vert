@@ -19,6 +19,18 @@ out vec3 vFieldOffDiagonal;
 #define VERTEX_LIGHTING
 #include <lighting_pars>
 #endif
+#ifdef MAPPING_LEVEL
+// the object mapping's mip level (shaders/chunks/mapping_pars.glsl): texels per pixel where the surface
+// faces the camera, from the depth alone, raised by the foreshortening only beyond GRAZING_LEVELS
+uniform float uStrokeDensity;     // atlas tiles per unit length
+uniform float uMappingTexels;     // texels along a tile side (level 0)
+uniform float uPixelFootprint;    // side of a pixel at clip w = 1 on a plane facing the camera: 2 / (P11 H)
+out float vMappingLevel;
+#ifndef VERTEX_LIGHTING
+uniform vec3 uEye;
+#endif
+#define GRAZING_LEVELS 2.0
+#endif
 #if defined VERTEX_LIGHTING && defined SHADER_BASIC
 #include <basic_pars>
 out vec3 vColor;
@@ -35,6 +47,12 @@ void main() {
     vFieldOffDiagonal = in_field_off_diagonal;
 #endif
     gl_Position = uViewProjection * vec4(in_position, 1.0);
+#ifdef MAPPING_LEVEL
+    float facing = log2(max(gl_Position.w, 1e-6) * uPixelFootprint * uStrokeDensity * uMappingTexels);
+    float cosine = abs(dot(safe_normalize(in_normal, vec3(0.0, 1.0, 0.0)),
+                           safe_normalize(uEye - in_position, vec3(0.0, 1.0, 0.0))));
+    vMappingLevel = facing + max(0.0, -log2(max(cosine, 1e-3)) - GRAZING_LEVELS);
+#endif
 #ifdef VERTEX_LIGHTING
     // no face normal per vertex: a zero normal falls back to the view direction
     Surface s = surface_at(in_position, in_normal, safe_normalize(uEye - in_position, vec3(0.0, 1.0, 0.0)));

@@ -127,16 +127,39 @@ def test_surface_direction_differs_from_uv(renderer, gl_ctx):
         assert sm.orientation_difference(a, b, g["mask"]) > 20.0
 
 
-def test_object_mapping_is_one_fetch_and_only_when_asked(renderer):
+def test_object_mapping_fetches_and_only_when_asked(renderer):
+    """The default reads the draw's two atlas levels (no mipmapped fetch, no explicit level: llvmpipe's slow
+    path); mapping_level = "screen" one trilinear fetch; mapping = "uv" none of the object mapping."""
     default = parse_scene({})
+    screen = parse_scene({"style": {"mapping_level": "screen"}})
     uv = parse_scene({"style": {"mapping": "uv"}})
     assert "MAPPING_OBJECT" in effects(default) and "MAPPING_OBJECT" not in effects(uv)
-    code = "\n".join(line.split("//")[0] for line in renderer.sources(default)[1].splitlines())
-    fragment = code
-    assert fragment.count("texture(") == 1 and "textureGrad" not in fragment and "uStrokeDensity" in fragment
+    assert "MAPPING_LEVEL" in effects(default) and "MAPPING_LEVEL" not in effects(screen)
+
+    def code(scene):
+        return "\n".join(line.split("//")[0] for line in renderer.sources(scene)[1].splitlines())
+
+    fragment = code(default)
+    assert "texture(uAtlas," not in fragment and "texture(uAtlasFine, c)" in fragment and "uStrokeDensity" in fragment
+    assert "textureLod" not in fragment and "textureGrad" not in fragment
+    assert code(screen).count("texture(") == 1 and "uAtlasFine" not in code(screen)
     assert "uStrokeDensity" not in renderer.sources(uv)[1]
     surface = renderer.sources(parse_scene({"style": {"direction": "surface"}}))
     assert "in_field_diagonal" in surface[0] and "in_field_diagonal" not in renderer.sources(default)[0]
+
+
+def test_mapping_levels_follow_the_camera_distance_and_stay_in_the_atlas():
+    from renderer.gpu.bindings import mapping_levels
+    from renderer.gpu.pipeline import camera_setup
+
+    def pair(levels=10, **parts):
+        s = parse_scene({"output": {"size": [512, 512]}, **parts})
+        return mapping_levels(s, camera_setup(s), size=512, levels=levels)
+
+    near, far = pair(camera={"r": 1.6}), pair(camera={"r": 12.0})
+    assert near[0] < pair()[0] < far[0] and all(b == a + 1 for a, b in (near, far))
+    assert pair(camera={"r": 12.0}, style={"stroke_density": 64.0}) == (8, 9)     # clamped to the last two
+    assert pair(levels=1) == (0, 0)
 
 
 def test_stroke_density_sets_the_world_scale(renderer, gl_ctx, reference):

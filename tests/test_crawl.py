@@ -57,3 +57,13 @@ def test_pixels_hidden_in_one_frame_do_not_count():
     assert not seen[:, :4].any() and seen[:, 4:].all()
     d = crawl.pair_difference(np.zeros((h, w)), np.ones((h, w)), other, mask, pos, mask, np.eye(4), window=4)
     assert d["blocks"] == 2 and d["difference"] == 1.0    # the right half only: those blocks differ by 1
+
+
+def test_depth_level_crawls_less_than_the_screen_level(renderer, gl_ctx, bumpy):
+    """With the view-dependent shading off, the object mapping's mip level from the depth (the default)
+    leaves less on the surface under a turntable than the GPU's level from the screen derivatives, which
+    moves with the view angle."""
+    still = {"highlights": False, "silhouettes": False}
+    _, depth = turntable(renderer, bumpy, frames=6, **still)
+    _, screen = turntable(renderer, bumpy, frames=6, mapping_level="screen", **still)
+    assert depth < 0.8 * screen, (depth, screen)

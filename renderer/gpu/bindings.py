@@ -7,13 +7,15 @@ uniforms the compiler optimized away.
 """
 from __future__ import annotations
 
+import math
+
 from hatchgen.errors import InputError
 from hatchgen.names import DIAGONAL_HATCH_STYLES
 from renderer.gpu import programs as gp
 from renderer.scene.effects import effects
 from renderer.scene.shaders import EDGE_RAMP, REGISTRY, SHADER
 
-__all__ = ["uniform_values", "texture_units", "bind_scene"]
+__all__ = ["uniform_values", "mapping_levels", "texture_units", "bind_scene"]
 
 
 def uniform_values(scene, setup: dict) -> dict:
@@ -37,15 +39,50 @@ def uniform_values(scene, setup: dict) -> dict:
         "uCool": scene.gooch.cool, "uWarm": scene.gooch.warm, "uAlpha": scene.gooch.alpha,
         "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
         "uScreenTile": st.atlas_size / st.uv_scale[0], "uStrokeDensity": st.stroke_density,
+        "uPixelFootprint": 2.0 / (float(setup["projection"][1][1]) * scene.output.size[1]),
     }
 
 
-def texture_units(scene, fragment: str, textures) -> list:
+def mapping_levels(scene, setup: dict, *, size: int, levels: int) -> tuple:
+    """``(fine, coarse)``: the two atlas levels an object-mapped draw blends (``MAPPING_LEVEL``).
+
+    Each fragment's level comes from the vertex stage (``shaders/mesh.vert``: texels per pixel where
+    the surface faces the camera, from its depth); the draw binds the level the vertex stage gives at
+    the middle depth of the visible half of the unit bounding sphere (``|eye| - 1/2``), floored, and the
+    next one, and a fragment whose level lies outside them takes the nearer (two bilinear fetches of
+    two textures without mips: on llvmpipe cheaper than one trilinear fetch with an explicit level).
+    At the default camera the visible half spans 0.5-0.7 levels (``log2((r - 1/2) / (r - 1))``
+    towards the viewer), so no fragment is more than about half a level from its own.
+
+    Parameters
+    ----------
+    scene, setup : the scene and its :func:`renderer.gpu.pipeline.camera_setup`.
+    size : int
+        Texels along a tile side at level 0; ``levels``: the atlas's level count.
+
+    Examples
+    --------
+    >>> from renderer.gpu.pipeline import camera_setup
+    >>> from renderer.scene import parse_scene
+    >>> s = parse_scene({"output": {"size": [512, 512]}})
+    >>> mapping_levels(s, camera_setup(s), size=512, levels=10)
+    (2, 3)
+    >>> mapping_levels(s, camera_setup(s), size=512, levels=1)
+    (0, 0)
+    """
+    depth = max(math.hypot(*setup["eye"]) - 0.5, 1e-6)
+    level = math.log2(depth * uniform_values(scene, setup)["uPixelFootprint"] * scene.style.stroke_density * size)
+    fine = int(min(max(math.floor(level), 0), max(levels - 2, 0)))
+    return fine, min(fine + 1, levels - 1)
+
+
+def texture_units(scene, fragment: str, textures, *, setup: dict | None = None) -> list:
     """``[(sampler uniform, texture)]`` in unit order for the ``fragment`` stage of ``scene``.
 
     ``textures`` is the scene's :class:`~renderer.gpu.scene_textures.SceneTextures`;
     only the textures the scene's effects sample are made. Seed mode needs a
-    5-tone atlas and raises :class:`~hatchgen.errors.InputError` otherwise.
+    5-tone atlas and raises :class:`~hatchgen.errors.InputError` otherwise. ``setup`` (the camera,
+    :func:`renderer.gpu.pipeline.camera_setup`) picks the level pair of ``MAPPING_LEVEL``.
     """
     feats = effects(scene)
     units = []
@@ -55,6 +92,11 @@ def texture_units(scene, fragment: str, textures) -> list:
         source, _, which = tex.kind.partition(":")
         if source == "ramp":
             units.append((tex.sampler, textures.ramp_texture(which)))
+            continue
+        if which in ("fine", "coarse"):
+            atlas = textures.atlas()
+            pair = mapping_levels(scene, setup, size=atlas.size, levels=atlas.n_levels)
+            units.append((tex.sampler, textures.atlas_level_texture(pair[which == "coarse"])))
             continue
         if "MODE_SEED" in feats and textures.atlas().tones != 5:
             raise InputError(f"[style].mode: 'seed' needs a 5-tone atlas, {scene.style.atlas!r} has "
@@ -69,8 +111,12 @@ def bind_scene(program, scene, fragment: str, setup: dict, textures) -> None:
         gp.set_uniform(program, name, value)
     if "MAPPING_OBJECT" in effects(scene):
         gp.set_uniform(program, "uMappingTurn", float(textures.atlas().style in DIAGONAL_HATCH_STYLES))
+        atlas = textures.atlas()
+        gp.set_uniform(program, "uMappingTexels", float(atlas.size))   # MAPPING_LEVEL's texels
+        gp.set_uniform(program, "uMappingLevelBase",
+                       float(mapping_levels(scene, setup, size=atlas.size, levels=atlas.n_levels)[0]))
     if fragment == SHADER.gbuffer:
         return
-    for unit, (name, tex) in enumerate(texture_units(scene, fragment, textures)):
+    for unit, (name, tex) in enumerate(texture_units(scene, fragment, textures, setup=setup)):
         if gp.set_uniform(program, name, unit):
             tex.use(unit)

@@ -88,6 +88,15 @@ class SceneTextures:
         gt.set_filter(self.ctx, tex, self.scene.style.filter, has_mips=has_mips)
         return tex
 
+    def atlas_level_texture(self, level: int):
+        """Level ``level`` of the atlas alone, packed, bilinear, no mips (the object mapping's level pair)."""
+        atlas = self.atlas()
+        uploads = self.cache.uploads.get(atlas, dict)
+        key = ("level", level)
+        if key not in uploads:
+            uploads[key] = gt.upload_packed_level(self.ctx, atlas, level)
+        return uploads[key][0]
+
     def ramp_texture(self, kind: str):
         """The ``kind`` ramp (diffuse, specular or edge) with the scene's ramp options, as a texture."""
         from hatchgen.presets import load_ramp

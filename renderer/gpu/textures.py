@@ -13,8 +13,8 @@ import numpy as np
 
 from hatchgen.export.packed import pack_tones, packed_layer_count
 
-__all__ = ["packed_layer_count", "pack_tones", "upload_packed_atlas", "upload_strip", "upload_ramp", "set_filter",
-           "FILTER_MODES"]
+__all__ = ["packed_layer_count", "pack_tones", "upload_packed_atlas", "upload_packed_level", "upload_strip",
+           "upload_ramp", "set_filter", "FILTER_MODES"]
 
 
 FILTER_MODES = {
@@ -71,6 +71,23 @@ def upload_packed_atlas(ctx, atlas):
         GL.glBindTexture(GL.GL_TEXTURE_2D_ARRAY, 0)
     tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR if n_levels > 1 else moderngl.LINEAR, moderngl.LINEAR)
     return tex, n_levels > 1
+
+
+def upload_packed_level(ctx, atlas, level: int):
+    """Level ``level`` of ``atlas`` alone as a packed RGBA texture array without mips (bilinear, repeat).
+
+    The object mapping's explicit level (``MAPPING_LEVEL``) blends two of these: on llvmpipe two
+    bilinear fetches cost less than one trilinear fetch with any explicit level (``textureLod``,
+    ``textureGrad`` and a bias all take its per-pixel mip path).
+    """
+    import moderngl
+
+    packed = pack_tones(atlas.levels[level])
+    side, layers = packed.shape[1], packed_layer_count(atlas.tones)
+    tex = ctx.texture_array((side, side, layers), 4, np.ascontiguousarray(packed).tobytes(), dtype="f1")
+    tex.repeat_x = tex.repeat_y = True
+    tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    return tex, False
 
 
 def upload_strip(ctx, atlas):

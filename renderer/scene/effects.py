@@ -89,6 +89,8 @@ def effects(scene) -> frozenset:
         out.add("MIPMAP")
         if st.filter.startswith("aniso"):
             out.add("ANISOTROPY")
+        elif "MAPPING_OBJECT" in out and st.mode == "array" and st.mapping_level == "depth":
+            out.add("MAPPING_LEVEL")
     aa = aa_method(scene)
     if aa == "msaa":
         out.add("MSAA")

@@ -25,7 +25,7 @@ from renderer.meshes.formats import BUILTIN_MESHES, MESH
 from renderer.scene.schema import key, keys_of
 from renderer.scene.shaders import REGISTRY, SHADER, SHADER_NAMES
 
-__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "MAPPINGS", "STROKE_ORIENTATIONS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
+__all__ = ["SHADERS", "MODES", "OUTLINES", "DIRECTIONS", "MAPPINGS", "STROKE_ORIENTATIONS", "MAPPING_LEVELS", "PAPER_TEXTURES", "THRESHOLD_CALIBRATIONS", "FRAME_STYLE_KEYS",
            "LIGHTING", "FILTERS", "MIPS", "TEXTURES", "BUILTIN_MESHES", "ATLAS_PRESETS", "SAMPLES", "MeshSection",
            "MaterialSection", "LightSection", "CameraSection", "StyleSection", "GoochSection", "PartSection",
            "OutputSection", "SECTIONS", "MATERIAL_KEYS", "PARSE_ORDER", "AA_METHODS", "AA_EDGE_SHADERS", "NORMAL_SOURCES"]
@@ -37,6 +37,7 @@ OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, scre
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: the mapping's axes, the mesh's field, the page
 MAPPINGS = ("object", "uv")                         # atlas coordinates: object-space projections, the mesh's uv
 STROKE_ORIENTATIONS = ("level", "axes")             # mapping object: height level sets (rings on tops), projection axes
+MAPPING_LEVELS = ("depth", "screen")                # mapping object: mip level from the depth, or the GPU's (screen derivatives)
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
 NORMAL_SOURCES = ("file", "computed")             # [mesh].normals: the file's where it has them / always computed
@@ -126,6 +127,10 @@ class StyleSection:
     stroke_orientation: str = key("choice", "level", "mapping object: hatching along the level sets of the height "
                                   "(rings on tops; projections meet without seams) or along each projection's own "
                                   "axes (the earlier default)", choices=STROKE_ORIENTATIONS)
+    mapping_level: str = key("choice", "depth", "mapping object, array mode, trilinear: the mip level from the depth "
+                             "(texels per pixel facing the camera, raised only at grazing angles: steady under a "
+                             "turntable) or the GPU's own from the screen derivatives (moves with the view angle)",
+                             choices=MAPPING_LEVELS)
     uv_scale: tuple = key("uv", (1.0, 1.0), "mapping uv: atlas repeats per uv unit: a number or [u, v]", lo=1e-6,
                           hi=1e6, first=True)
     ink: tuple = key("vector", (0.0, 0.0, 0.0), "ink colour", **_UNIT)

@@ -32,21 +32,27 @@ __all__ = ["Shader", "Texture", "REGISTRY", "SHADER", "SHADER_NAMES", "EDGE_RAMP
 class Texture:
     """A texture a program samples: its sampler uniform, what it holds, and the feature it needs.
 
-    ``kind`` is ``"atlas:<layout>"`` (packed, strip or threshold: :class:`renderer.gpu.scene_textures.SceneTextures`)
+    ``kind`` is ``"atlas:<layout>"`` (packed, strip or threshold: :class:`renderer.gpu.scene_textures.SceneTextures`;
+    ``fine`` and ``coarse``: the two atlas levels an object-mapped draw blends, ``MAPPING_LEVEL``)
     or ``"ramp:<kind>"`` (diffuse, specular or edge). ``when`` is a feature name the scene's effects must
-    have (``"!NAME"``: must not have), or None for always.
+    have (``"!NAME"``: must not have), a tuple of those (all must hold), or None for always.
+
+    Examples
+    --------
+    >>> t = Texture("uAtlas", "atlas:packed", ("MODE_ARRAY", "!MAPPING_LEVEL"))
+    >>> t.needed({"MODE_ARRAY"}), t.needed({"MODE_ARRAY", "MAPPING_LEVEL"})
+    (True, False)
     """
 
     sampler: str
     kind: str
-    when: str | None = None
+    when: str | tuple | None = None
 
     def needed(self, features) -> bool:
         if self.when is None:
             return True
-        if self.when.startswith("!"):
-            return self.when[1:] not in features
-        return self.when in features
+        conditions = (self.when,) if isinstance(self.when, str) else self.when
+        return all(c[1:] not in features if c.startswith("!") else c in features for c in conditions)
 
 
 @dataclass(frozen=True)
@@ -106,7 +112,10 @@ _REGISTRY = (
            textures=(Texture("uDiffuseRamp", "ramp:diffuse"), Texture("uSpecularRamp", "ramp:specular", "HIGHLIGHTS"))),
     Shader("penink", "penink.frag", "pen-and-ink: tone atlas driven by the lighting", lit=True, edge_aa=True,
            features=("SILHOUETTES", "OUTLINE", "ATLAS_MODES"),
-           textures=(Texture("uAtlas", "atlas:packed", "MODE_ARRAY"), Texture("uThreshold", "atlas:threshold", "MODE_THRESHOLD"),
+           textures=(Texture("uAtlas", "atlas:packed", ("MODE_ARRAY", "!MAPPING_LEVEL")),
+                     Texture("uAtlasFine", "atlas:fine", "MAPPING_LEVEL"),
+                     Texture("uAtlasCoarse", "atlas:coarse", "MAPPING_LEVEL"),
+                     Texture("uThreshold", "atlas:threshold", "MODE_THRESHOLD"),
                      Texture("uStrip", "atlas:strip", "MODE_SEED"))),
     Shader("wireframe", "ink.frag", "wireframe lines in the ink colour", lines=True),
     Shader("textured", "textured.frag", "uv-mapped atlas strip or checker", features=("OUTLINE", "CHECKER"),

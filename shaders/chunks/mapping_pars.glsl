@@ -23,10 +23,16 @@
 // it where its weight is 0 saves nothing): each fragment takes the projection its normal faces most, the
 // choice dithered per cell by up to MAPPING_JITTER of |N|, so where two projections meet their strokes
 // (running the same way) interleave cell by cell instead of meeting on a line.
-// The fetches use the implicit derivatives (any per-pixel level, textureLod, textureGrad or a bias,
-// costs ~0.3x Phong more on llvmpipe): a pixel quad straddling a rotation step takes a coarser mip
-// level at that one quad. The level moves with the view angle (README, "Flicker": the turntable
-// residual over the teapot's authored uv is that, not the projections).
+// Mip level (MAPPING_LEVEL: trilinear filtering; anisotropic filters keep the implicit level): the
+// fetch takes its level from the vertex stage (shaders/mesh.vert), not from the screen derivatives of
+// the atlas coordinate: log2 of the texels per pixel where the surface faces the camera (from the
+// depth alone), raised by the foreshortening only where it exceeds GRAZING_LEVELS levels (N.V < 1/4),
+// i.e. max(facing level, implicit level - 2). The implicit level follows the larger screen derivative,
+// so under a turntable it moves with the view angle at every surface point (0.4-0.8 levels a frame
+// at 15 degrees) and the blend of two differently drawn stroke levels changes on the surface: that was
+// the dominant share of the motion-compensated flicker (bench/results/crawl_2026-12-15b.md; a fixed
+// level removes it, the cell dither and the quads straddling a projection or rotation step changed
+// it by 2-4 %). It also has no coarse level at those quads. Cost: one varying, textureLod (+0.1x Phong).
 // With DIRECTION_SURFACE every projection (planes (y, z), (x, z), (y, x)) is rotated so the strokes
 // follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in 16
 // uniform orientations, rounded stochastically per cell (a polynomial angle and Taylor series instead of
@@ -37,6 +43,12 @@ uniform float uMappingTurn;
 #define MAPPING_CELL 0.125
 #define MAPPING_TURNS 32.0
 #define RING_FALLBACK 0.15
+#ifdef MAPPING_LEVEL
+in float vMappingLevel;      // the fragment's mip level, from the vertex stage (shaders/mesh.vert)
+uniform sampler2DArray uAtlasFine;     // the draw's two atlas levels, each without mips (bilinear)
+uniform sampler2DArray uAtlasCoarse;
+uniform float uMappingLevelBase;       // uAtlasFine's level (renderer.gpu.bindings.mapping_levels)
+#endif
 #ifdef DIRECTION_SURFACE
 in vec3 vFieldDiagonal;      // T T^T: xx, yy, zz
 in vec3 vFieldOffDiagonal;   // T T^T: xy, yz, xz
@@ -147,6 +159,20 @@ vec2 mapping_uv() {
     return projection_uv(mapAxis);
 }
 
+#ifdef MAPPING_LEVEL
+// ``tex`` (the mipmapped atlas) is not read: the draw's two levels, blended at the fragment's level;
+// one fetch where the level is outside them (llvmpipe skips a branch no fragment of its vector takes:
+// 0.04-0.07x Phong saved at 1024², where much of the object is at one of the two)
+vec4 mapped_array(sampler2DArray tex, float layer) {
+    vec3 c = vec3(mapping_uv(), layer);
+    float w = clamp(vMappingLevel - uMappingLevelBase, 0.0, 1.0);
+    vec4 texel;
+    if (w <= 0.0) texel = texture(uAtlasFine, c);
+    else if (w >= 1.0) texel = texture(uAtlasCoarse, c);
+    else texel = mix(texture(uAtlasFine, c), texture(uAtlasCoarse, c), w);
+    return texel;
+}
+#else
 #ifdef MODE_ARRAY
 vec4 mapped_array(sampler2DArray tex, float layer) {
     return texture(tex, vec3(mapping_uv(), layer));
@@ -157,4 +183,5 @@ vec4 mapped_array(sampler2DArray tex, float layer) {
 vec4 mapped_2d(sampler2D tex) {
     return texture(tex, mapping_uv());
 }
+#endif
 #endif
