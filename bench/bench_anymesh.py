@@ -2,7 +2,8 @@
 
 Meshes (renderer.meshes.shapes): the reference sphere, the sphere with uv x 0.05 / x 20 / stretched /
 a colour-texture-style atlas, the displaced blob and the torus knot (no uv), and the uv-mapped teapot.
-Mappings: the default (object space, strokes along the height level sets), the same with
+Mappings: the default (object space, strokes along the height level sets, mip level from the depth), the
+same with ``mapping_level = "screen"`` (the GPU's level, the earlier behaviour), with
 ``stroke_orientation = "axes"`` (the earlier default: each projection's own axes), ``direction =
 "surface"``, and ``mapping = "uv"`` (the mesh's uv; the box projection for meshes without uv); for
 the flicker also the stroke-free Phong render (``shader = "basic"``: how much of the flicker is the
@@ -12,7 +13,7 @@ the tone curves; 24-frame turntables at 512² for the plain flicker (renderer.me
 and the motion-compensated one (renderer.measure.crawl.compensated_flicker). Writes
 ``bench/results/anymesh_<date>.md`` and ``.csv`` with the date, the GL_RENDERER string and the CPU name.
 
-    python bench/bench_anymesh.py [--size 768] [--no-flicker] [--out bench/results]
+    python bench/bench_anymesh.py [--size 768] [--flicker-frames 24] [--out bench/results] [--label NAME]
 """
 from __future__ import annotations
 
@@ -26,7 +27,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from hatchgen.benchkit import cpu_name  # noqa: E402
 
-MAPPINGS = {"object (default)": {}, "object, axes (before)": {"stroke_orientation": "axes"},
+MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
+            "object, axes (before)": {"stroke_orientation": "axes"},
             "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
 PHONG = "phong (no strokes)"
 
@@ -84,6 +86,7 @@ def main(argv=None) -> int:
     ap.add_argument("--size", type=int, default=768)
     ap.add_argument("--flicker-frames", type=int, default=24)
     ap.add_argument("--out", default="bench/results")
+    ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
     args = ap.parse_args(argv)
     from renderer.gpu.pipeline import Renderer
 
@@ -95,7 +98,7 @@ def main(argv=None) -> int:
         for name, mesh in test_meshes().items():
             variant = name.startswith("sphere ")   # the sphere variants differ only in uv
             for mapping, style in MAPPINGS.items():
-                if variant and mapping in ("surface", "object, axes (before)"):
+                if variant and mapping in ("surface", "object, axes (before)", "object, screen level (before)"):
                     continue
                 row = {"mesh": name, "mapping": mapping, **measure(renderer, mesh, style, size=args.size,
                                                                    flicker_frames=args.flicker_frames)}
@@ -124,7 +127,8 @@ def main(argv=None) -> int:
     for r in rows:
         writer.writerow({"date": date, "renderer": gl, "cpu": cpu_name(),
                          **{k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()}})
-    atomic_write_bytes(out / f"anymesh_{date}.csv", buf.getvalue().encode())
+    stem = f"anymesh_{date}" + (f"-{args.label}" if args.label else "")
+    atomic_write_bytes(out / f"{stem}.csv", buf.getvalue().encode())
     lines = [f"# Issue 16: stroke scale, seams, tone and flicker per mesh and mapping, {date}", "",
              f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
              f"- scale and seams: default settings at {args.size}² (renderer.measure.stroke_metrics); tone: the "
@@ -141,8 +145,8 @@ def main(argv=None) -> int:
                      f"{cell(r['period_px'], '.2f')} | {cell(r['period_vs_ref'], '.2f')} | "
                      f"{cell(100 * r['seam_share'], '.2f')} | {cell(r['spearman'], '.4f')} | "
                      f"{cell(r['reversal'], '.4f')} | {cell(r['flicker'], '.4f')} | {cell(r['compensated'], '.4f')} |")
-    atomic_write_bytes(out / f"anymesh_{date}.md", ("\n".join(lines) + "\n").encode())
-    print(f"wrote {out / f'anymesh_{date}.md'} and .csv")
+    atomic_write_bytes(out / f"{stem}.md", ("\n".join(lines) + "\n").encode())
+    print(f"wrote {out / stem}.md and .csv")
     return 0
 
 

@@ -5,7 +5,8 @@ the plain flicker (renderer.measure.turntable.flicker) and the motion-compensate
 (renderer.measure.crawl.compensated_flicker), once with the default shading and once with the
 view-dependent terms off (``highlights = false``, ``silhouettes = false``: what is left on the surface
 is the strokes and the diffuse tone, which does not change as the camera turns). Mappings: the default
-(object), ``stroke_orientation = "axes"``, ``direction = "surface"``, ``mapping = "uv"`` (the box
+(object, its mip level from the depth), the same with ``mapping_level = "screen"`` (the GPU's level from
+the screen derivatives, the earlier behaviour), ``stroke_orientation = "axes"``, ``direction = "surface"``, ``mapping = "uv"`` (the box
 projection without uv), the stroke-free Phong render, and, as the control that must crawl,
 ``direction = "screen"`` (strokes fixed on the page). For the teapot also its uv with the texel density
 made isotropic (``uv_scale = [0.56, 1]``, ``[1, 1.8]``) and made more anisotropic (``[1.8, 1]``): the teapot's
@@ -14,7 +15,7 @@ uv packs 1/0.56 = 1.8 times more texels per unit length along its height than ar
 derivative, is the vertical one there and a turn about the vertical axis hardly moves it. Writes ``bench/results/crawl_<date>.md`` with the
 date, the GL_RENDERER string and the CPU name.
 
-    python bench/bench_crawl.py [--frames 24] [--out bench/results]
+    python bench/bench_crawl.py [--frames 24] [--out bench/results] [--label NAME]
 """
 from __future__ import annotations
 
@@ -26,8 +27,11 @@ from pathlib import Path
 from hatchgen.benchkit import cpu_name
 from renderer.scene.shaders import SHADER
 
-MAPPINGS = {"object (default)": {}, "object, axes (before)": {"stroke_orientation": "axes"},
-            "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"},
+MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
+            "object, axes (before)": {"stroke_orientation": "axes"},
+            "surface": {"direction": "surface"},
+            "surface, screen level (before)": {"direction": "surface", "mapping_level": "screen"},
+            "uv / box": {"mapping": "uv"},
             "screen (control: crawls)": {"direction": "screen"}, "phong (no strokes)": {"shader": SHADER.basic}}
 STILL = {"highlights": False, "silhouettes": False}
 TEAPOT_UV = {"uv, isotropic (uv_scale [0.56, 1])": {"mapping": "uv", "uv_scale": [0.56, 1.0]},
@@ -74,6 +78,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=24)
     ap.add_argument("--out", default="bench/results")
+    ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
     args = ap.parse_args(argv)
     from hatchgen.io.atomic import atomic_write_bytes
     from renderer.gpu.pipeline import Renderer
@@ -106,8 +111,9 @@ def main(argv=None) -> int:
             "|---|---|---|---|---|---|"]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    atomic_write_bytes(out / f"crawl_{date}.md", ("\n".join(head + lines) + "\n").encode())
-    print(f"wrote {out / f'crawl_{date}.md'}")
+    path = out / (f"crawl_{date}" + (f"-{args.label}" if args.label else "") + ".md")
+    atomic_write_bytes(path, ("\n".join(head + lines) + "\n").encode())
+    print(f"wrote {path}")
     return 0
 
 

@@ -49,6 +49,10 @@ CONFIGS = [
     ("penink mapping object + direction surface highlights", SHADER.penink, {"direction": "surface"}),
     ("penink mapping object, stroke_orientation axes (the earlier default) highlights", SHADER.penink,
      {"stroke_orientation": "axes"}),
+    ("penink mapping object, mapping_level screen (the GPU's mip level, before) highlights", SHADER.penink,
+     {"mapping_level": "screen"}),
+    ("penink mapping object + direction surface, mapping_level screen (before) highlights", SHADER.penink,
+     {"direction": "surface", "mapping_level": "screen"}),
     ("penink mapping uv + direction surface", SHADER.penink, {"mapping": "uv", "direction": "surface", "highlights": False}),
     ("penink array direction screen", SHADER.penink, {"highlights": False, "direction": "screen"}),
     ("penink array paper grain", SHADER.penink, {"highlights": False, "paper_texture": "grain"}),
@@ -94,10 +98,10 @@ def main(argv=None) -> int:
                 data["style"].update(shader=shader, **extra)
                 data.update(*more)
                 scenes.append(parse_scene(data))
-            cpu = [[] for _ in scenes]
-            times = time_frames([with_cpu_time(gl_frame(renderer, s), c) for s, c in zip(scenes, cpu)],
+            cpu_ms = [[] for _ in scenes]
+            times = time_frames([with_cpu_time(gl_frame(renderer, s), c) for s, c in zip(scenes, cpu_ms)],
                                 frames=args.frames)
-            for (name, shader, *_), t, c in zip(CONFIGS, times, cpu):
+            for (name, shader, *_), t, c in zip(CONFIGS, times, cpu_ms):
                 draw, read = t["ms"], t["readback_ms"]
                 rows.append({"config": name, "shader": shader, "samples": samples, "size": args.size,
                              "ms": round(draw, 2), "readback_ms": round(read, 2),
