@@ -23,16 +23,19 @@
 // it where its weight is 0 saves nothing): each fragment takes the projection its normal faces most, the
 // choice dithered per cell by up to MAPPING_JITTER of |N|, so where two projections meet their strokes
 // (running the same way) interleave cell by cell instead of meeting on a line.
-// Mip level (MAPPING_LEVEL: trilinear filtering; anisotropic filters keep the implicit level): the
-// fetch takes its level from the vertex stage (shaders/mesh.vert), not from the screen derivatives of
-// the atlas coordinate: log2 of the texels per pixel where the surface faces the camera (from the
-// depth alone), raised by the foreshortening only where it exceeds GRAZING_LEVELS levels (N.V < 1/4),
-// i.e. max(facing level, implicit level - 2). The implicit level follows the larger screen derivative,
-// so under a turntable it moves with the view angle at every surface point (0.4-0.8 levels a frame
-// at 15 degrees) and the blend of two differently drawn stroke levels changes on the surface: that was
-// the dominant share of the motion-compensated flicker (bench/results/crawl_2026-12-15b.md; a fixed
-// level removes it, the cell dither and the quads straddling a projection or rotation step changed
-// it by 2-4 %). It also has no coarse level at those quads. Cost: one varying, textureLod (+0.1x Phong).
+// Mip level (MAPPING_LEVEL, [style].mapping_level = "depth", array mode, trilinear; "screen" and the
+// anisotropic filters keep the GPU's level): the level comes from the vertex stage (shaders/mesh.vert),
+// not from the screen derivatives of the atlas coordinate: log2 of the texels per pixel where the
+// surface faces the camera (from the depth alone), raised by the foreshortening only where it exceeds
+// GRAZING_LEVELS levels (N.V < 1/4), i.e. about max(facing level, GPU level - 2). The GPU's level
+// follows the larger screen derivative, so under a turntable it moves with the view angle at every
+// surface point (mean 0.4-0.8 levels a frame at 15 degrees, against 0.17 on the teapot's authored uv)
+// and the blend of two differently drawn stroke levels changes on the surface: that was the dominant
+// share of the motion-compensated flicker (README, "Flicker"; a fixed level removed it, the cell dither
+// and the quads straddling a projection or rotation step changed it by 2-4 %). The level is read from
+// the draw's two atlas levels (renderer.gpu.bindings.mapping_levels), each a texture without mips:
+// on llvmpipe textureLod, textureGrad and a bias all take the per-element mip path (+0.1-0.2x Phong),
+// two bilinear fetches of mip-less textures cost about one trilinear fetch.
 // With DIRECTION_SURFACE every projection (planes (y, z), (x, z), (y, x)) is rotated so the strokes
 // follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in 16
 // uniform orientations, rounded stochastically per cell (a polynomial angle and Taylor series instead of
