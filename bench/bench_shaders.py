@@ -8,7 +8,7 @@ machine disturb less.
 Writes ``bench/results/shaders_<date>.md`` and ``.csv`` with the date, the
 GL_RENDERER string and the CPU name, and prints the pen-and-ink / Phong ratio.
 
-    python bench/bench_shaders.py [--size 1024] [--frames 9] [--out bench/results]
+    python bench/bench_shaders.py [--size 1024] [--frames 9] [--out bench/results] [--label NAME]
 """
 from __future__ import annotations
 
@@ -79,6 +79,7 @@ def main(argv=None) -> int:
     ap.add_argument("--tessellation", type=int, default=12)
     ap.add_argument("--atlas-size", type=int, default=512)
     ap.add_argument("--out", default="bench/results")
+    ap.add_argument("--label", default="", help="appended to the file names (a second run on one date)")
     args = ap.parse_args(argv)
 
     from renderer.bench.timing import gl_frame, time_frames
@@ -114,6 +115,7 @@ def main(argv=None) -> int:
         row["cpu_vs_phong"] = round(row["cpu_ms"] / phong_cpu, 3)
 
     date = dt.date.today().isoformat()
+    stem = f"shaders_{date}" + (f"-{args.label}" if args.label else "")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     from hatchgen.io.atomic import atomic_write_bytes
@@ -123,7 +125,7 @@ def main(argv=None) -> int:
     writer.writeheader()
     for row in rows:
         writer.writerow({"date": date, "renderer": gl_renderer, "cpu": cpu, **row})
-    atomic_write_bytes(out / f"shaders_{date}.csv", buf.getvalue().encode())
+    atomic_write_bytes(out / f"{stem}.csv", buf.getvalue().encode())
     lines = [f"# Shader frame times, teapot {args.size}², {date}", "",
              f"- GL_RENDERER: `{gl_renderer}`", f"- CPU: {cpu}",
              f"- medians of {args.frames} frames after 2 warm-up frames, each bounded by ctx.finish(); "
@@ -133,11 +135,11 @@ def main(argv=None) -> int:
              "|---|---|---|---|---|---|---|"]
     lines += [f"| {r['samples']} | {r['config']} | {r['ms']:.2f} | {r['readback_ms']:.2f} | {r['vs_phong']:.2f} | "
               f"{r['cpu_ms']:.2f} | {r['cpu_vs_phong']:.2f} |" for r in rows]
-    atomic_write_bytes(out / f"shaders_{date}.md", ("\n".join(lines) + "\n").encode())
+    atomic_write_bytes(out / f"{stem}.md", ("\n".join(lines) + "\n").encode())
     for samples in args.samples:
         pen = next(r for r in rows if r["samples"] == samples and r["config"].startswith("penink array trilinear blend silhouettes"))
         print(f"samples={samples}: penink (array, trilinear, blend, silhouettes) / phong = {pen['vs_phong']:.2f}")
-    print(f"wrote {out / f'shaders_{date}.md'} and .csv")
+    print(f"wrote {out / stem}.md and .csv")
     return 0
 
 

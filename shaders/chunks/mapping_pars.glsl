@@ -164,16 +164,16 @@ vec2 mapping_uv() {
 
 #ifdef MAPPING_LEVEL
 // ``tex`` (the mipmapped atlas) is not read: the draw's two levels, blended at the fragment's level;
-// one fetch where the level is outside them (llvmpipe skips a branch no fragment of its vector takes:
-// 0.04-0.07x Phong saved at 1024², where much of the object is at one of the two)
+// one fetch where the level is outside them (llvmpipe skips a branch no fragment of its 8-wide vector
+// takes; two independent branches, so a vector with mixed weights fetches each level once: teapot
+// 1024², CPU x Phong, one run: 1.32 against 1.35 for an if / else-if / else chain; no branch: +0.07)
 vec4 mapped_array(sampler2DArray tex, float layer) {
     vec3 c = vec3(mapping_uv(), layer);
     float w = clamp(vMappingLevel - uMappingLevelBase, 0.0, 1.0);
-    vec4 texel;
-    if (w <= 0.0) texel = texture(uAtlasFine, c);
-    else if (w >= 1.0) texel = texture(uAtlasCoarse, c);
-    else texel = mix(texture(uAtlasFine, c), texture(uAtlasCoarse, c), w);
-    return texel;
+    vec4 fine = vec4(0.0), coarse = vec4(0.0);
+    if (w < 1.0) fine = texture(uAtlasFine, c);
+    if (w > 0.0) coarse = texture(uAtlasCoarse, c);
+    return mix(fine, coarse, w);
 }
 #else
 #ifdef MODE_ARRAY
