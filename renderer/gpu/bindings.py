@@ -51,8 +51,10 @@ def mapping_levels(scene, setup: dict, *, size: int, levels: int) -> tuple:
     the middle depth of the visible half of the unit bounding sphere (``|eye| - 1/2``), floored, and the
     next one, and a fragment whose level lies outside them takes the nearer (two bilinear fetches of
     two textures without mips: on llvmpipe cheaper than one trilinear fetch with an explicit level).
-    At the default camera the visible half spans 0.5-0.7 levels (``log2((r - 1/2) / (r - 1))``
-    towards the viewer), so no fragment is more than about half a level from its own.
+    At camera distances r = 2.6-3.2 the visible half spans ``log2(r / (r - 1))`` = 0.5-0.7 levels;
+    measured at the default camera (512² and 1024²): 1-20 % of the object's pixels want a finer level
+    than the pair's, by 0.05 on average, and 2-4 % (grazing: the foreshortening term) a coarser one, by
+    0.8-0.9 levels on average, which they do not get.
 
     Parameters
     ----------
