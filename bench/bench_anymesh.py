@@ -132,9 +132,11 @@ def main(argv=None) -> int:
     lines = [f"# Issue 16: stroke scale, seams, tone and flicker per mesh and mapping, {date}", "",
              f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
              f"- scale and seams: default settings at {args.size}² (renderer.measure.stroke_metrics); tone: the "
-             f"tone-curve scene at 512²; flicker: {args.flicker_frames}-frame turntable at 512², plain "
-             "(renderer.measure.turntable.flicker) and motion-compensated (renderer.measure.crawl); ratios "
-             "against the reference sphere in the same mapping", "",
+             f"tone-curve scene at 512²; "
+             + (f"flicker: {args.flicker_frames}-frame turntable at 512², plain (renderer.measure.turntable."
+                "flicker) and motion-compensated (renderer.measure.crawl)" if args.flicker_frames
+                else "flicker: not measured (--flicker-frames 0)")
+             + "; ratios against the reference sphere in the same mapping", "",
              "| mesh | mapping | stroke width px | × ref | ink-run period px | × ref | seam share % | Spearman "
              "| largest reversal | flicker | compensated flicker |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     def cell(v, fmt):
