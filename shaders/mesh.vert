@@ -11,8 +11,16 @@ out vec2 vUv;
 #ifdef DIRECTION_SURFACE
 in vec3 in_field_diagonal;       // the mesh's direction field as T T^T (renderer.meshes.directions)
 in vec3 in_field_off_diagonal;
+#ifdef MAPPING_OBJECT
+// the object projections' doubled-angle vectors (M_ss - M_tt, 2 M_st) of M = T T^T, linear in M
+// (shaders/chunks/mapping_pars.glsl): X (y, z), Y (x, z), Z (y, x) -> (yy - zz, 2 yz), (xx - zz, 2 xz),
+// (yy - xx, 2 xy): five numbers
+out vec2 vFieldDifference;     // yy - zz, xx - zz
+out vec3 vFieldCross;          // 2 yz, 2 xz, 2 xy
+#else
 out vec3 vFieldDiagonal;
 out vec3 vFieldOffDiagonal;
+#endif
 #endif
 
 #if !defined FRAGMENT_LIGHTING && (defined SHADER_BASIC || defined SHADER_TOON || defined SHADER_PENINK)
@@ -43,8 +51,13 @@ void main() {
     vNormal = in_normal;
     vUv = in_texcoord_0 * uUvScale;
 #ifdef DIRECTION_SURFACE
+#ifdef MAPPING_OBJECT
+    vFieldDifference = in_field_diagonal.yx - in_field_diagonal.z;
+    vFieldCross = 2.0 * in_field_off_diagonal.yzx;
+#else
     vFieldDiagonal = in_field_diagonal;
     vFieldOffDiagonal = in_field_off_diagonal;
+#endif
 #endif
     gl_Position = uViewProjection * vec4(in_position, 1.0);
 #ifdef MAPPING_LEVEL

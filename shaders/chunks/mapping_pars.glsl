@@ -38,8 +38,12 @@
 // two bilinear fetches of mip-less textures cost about one trilinear fetch.
 // With DIRECTION_SURFACE every projection (planes (y, z), (x, z), (y, x)) is rotated so the strokes
 // follow the mesh's direction field (renderer.meshes.directions, the vertex tensor T T^T), in 16
-// uniform orientations, rounded stochastically per cell (a polynomial angle and Taylor series instead of
-// atan, cos and sin: 0.07-0.1x Phong cheaper on llvmpipe).
+// uniform orientations, rounded stochastically per cell. The vertex stage passes the field as the three
+// projections' doubled-angle vectors (M_ss - M_tt, 2 M_st), linear in T T^T, so interpolating them is
+// interpolating the tensor: 5 floats (shaders/mesh.vert: vFieldDifference, vFieldCross). The turn is found
+// in the octant of the doubled angle (a polynomial angle instead of atan) and its direction is one of
+// three constants mirrored back (no cos / sin): teapot 1024², x Phong, interleaved runs: 0.05-0.08
+// cheaper than the Taylor series of the whole turn (which was 0.07-0.1 cheaper than atan, cos and sin).
 uniform float uStrokeDensity;
 uniform float uMappingTurn;
 #define MAPPING_JITTER 0.2
@@ -53,8 +57,8 @@ uniform sampler2DArray uAtlasCoarse;
 uniform float uMappingLevelBase;       // uAtlasFine's level (renderer.gpu.bindings.mapping_levels)
 #endif
 #ifdef DIRECTION_SURFACE
-in vec3 vFieldDiagonal;      // T T^T: xx, yy, zz
-in vec3 vFieldOffDiagonal;   // T T^T: xy, yz, xz
+in vec2 vFieldDifference;    // T T^T: yy - zz, xx - zz
+in vec3 vFieldCross;         // T T^T: 2 yz, 2 xz, 2 xy
 #endif
 vec3 mapP;          // density-scaled object position
 vec3 mapN;          // the unit normal
@@ -93,10 +97,8 @@ void set_mapping(vec3 P, vec3 N) {
 #ifdef DIRECTION_SURFACE
 // the field in projection ``axis``'s (s, t) plane as its doubled-angle vector |.| (cos 2a, sin 2a)
 vec2 stroke_direction(int axis) {
-    vec3 d = vFieldDiagonal, o = vFieldOffDiagonal;
-    // (M_ss, M_tt, M_st) of the tensor in the projection's (s, t) axes
-    vec3 m = axis == 0 ? vec3(d.y, d.z, o.y) : (axis == 1 ? vec3(d.x, d.z, o.z) : vec3(d.y, d.x, o.x));
-    return vec2(m.x - m.y, 2.0 * m.z);
+    vec2 d = vFieldDifference;
+    return axis == 0 ? vec2(d.x, vFieldCross.x) : (axis == 1 ? vec2(d.y, vFieldCross.y) : vec2(d.x - d.y, vFieldCross.z));
 }
 #else
 // the ring direction N x Y = (-N.z, N.x) in the Y projection's (x, z) plane (not normalized), pulled
@@ -110,22 +112,23 @@ vec2 stroke_direction(int axis) {
 #ifdef DIRECTION_SURFACE
 // ``doubled`` (a doubled-angle vector, any length) turned to one of MAPPING_TURNS / 2 fixed orientations,
 // the one before or after it at random (``h`` in [0, 1): stochastic rounding of its angle, taken in
-// [0, pi)). The angle to 0.004 rad (x + 0.273 x (1 - x) on the octant, x = min/max: cheaper than atan on
-// llvmpipe) picks the turn; its direction is computed from the turn alone (so every fragment of a cell
-// gets the same rigid rotation): cos and sin of a quarter of it by their Taylor series, doubled twice.
+// [0, pi)). Folded into the first octant (|.|, then min / max), the doubled angle is 0 to 2 steps of
+// pi / 8 (x + 0.273 x (1 - x) on the octant, x = min/max, to 0.004 rad: cheaper than atan on llvmpipe),
+// rounded with h, or with 1 - h where an odd number of mirrors folded it (so the turn is the one the
+// rounding of the unfolded angle picks); the turn's (cos, sin) is one of three constants, mirrored back
+// (each mirror of the doubled angle is one of the half angle: pi / 4 - a, pi / 2 - a, pi - a), so every
+// fragment of a cell gets the same rigid rotation.
 vec2 rounded_direction(vec2 doubled, float h) {
     vec2 m = abs(doubled);
     float x = min(m.x, m.y) / max(max(m.x, m.y), 1e-20);
-    float angle = x * (0.7853982 + 0.273 * (1.0 - x));
-    angle = m.y > m.x ? 1.5707963 - angle : angle;
-    angle = doubled.x < 0.0 ? 3.1415927 - angle : angle;
-    angle = doubled.y < 0.0 ? 6.2831853 - angle : angle;          // 2a in [0, 2 pi)
-    float quarter = floor(angle * (MAPPING_TURNS / 12.5663706) + h) * (6.2831853 / MAPPING_TURNS) * 0.25;
-    float q2 = quarter * quarter;      // quarter in [0, pi / 4]
-    float c = 1.0 - q2 * (0.5 - q2 * (1.0 / 24.0 - q2 * (1.0 / 720.0 - q2 * (1.0 / 40320.0))));
-    float s = quarter * (1.0 - q2 * (1.0 / 6.0 - q2 * (1.0 / 120.0 - q2 * (1.0 / 5040.0))));
-    vec2 d = vec2(c * c - s * s, 2.0 * c * s);               // the half angle
-    return vec2(d.x * d.x - d.y * d.y, 2.0 * d.x * d.y);
+    bool swap = m.y > m.x, xneg = doubled.x < 0.0, yneg = doubled.y < 0.0;
+    float steps = floor(x * (0.7853982 + 0.273 * (1.0 - x)) * 2.5464791 + ((swap != xneg) != yneg ? 1.0 - h : h));
+    // the half angle of the octant's steps 0, 1, 2: 0, pi / 16, pi / 8
+    vec2 c = steps < 0.5 ? vec2(1.0, 0.0) : (steps < 1.5 ? vec2(0.98078528, 0.19509032) : vec2(0.92387953, 0.38268343));
+    if (swap) c = vec2(c.x + c.y, c.x - c.y) * 0.70710678;
+    if (xneg) c = c.yx;
+    if (yneg) c.x = -c.x;
+    return c;
 }
 #else
 // through the diamond angle (|x| + |y| = 1 parametrises the circle monotonically: no trigonometry; any
