@@ -1,0 +1,81 @@
+"""Turntable flicker against each mesh's own ground truth: what the strokes add beyond the true motion.
+
+The plain flicker (renderer.measure.turntable.flicker) counts the object's own motion (a stroke-free
+Phong render of the torus knot already flickers 2.4x the uv teapot's pen-and-ink); the *excess*
+flicker (renderer.measure.turntable.excess_flicker, the ``flicker`` column of ``hatchrender bench``)
+subtracts, block by block and frame by frame, the change of the ground-truth turntable of the same
+mesh and scene (renderer.bench.sweep.truth_scene: 4x supersampled, anisotropic filtering, per-fragment
+lighting, area-downsampled), so the geometry's motion cancels and what is left is flicker the
+rendering adds: strokes popping or crawling, aliasing. Default shading (highlights and the edge ramp
+on), 24-frame turntables over 360° at 512² like bench_crawl.py. Rows: the uv-mapped teapot (the
+baseline of issue 16), the default mapping on the teapot, the blob and the torus knot, and the
+surface direction on the blob and the knot, and the stroke-free Phong render of each mesh (what the
+geometry's own shading adds against its truth; ``--only phong`` runs just those). Writes ``OUT/excess_flicker_<date>[-label].md`` with the
+date, the GL_RENDERER string and the CPU name.
+
+    python bench/bench_excess_flicker.py [--frames 24] [--size 512] [--out bench/results] [--label NAME]
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import sys
+from pathlib import Path
+
+from renderer.scene.shaders import SHADER
+
+ROWS = [("teapot", "uv (the baseline)", {"mapping": "uv"}), ("teapot", "default", {}),
+        ("blob (no uv)", "default", {}), ("torus knot (no uv)", "default", {}),
+        ("blob (no uv)", "surface", {"direction": "surface"}),
+        ("torus knot (no uv)", "surface", {"direction": "surface"}),
+        ("teapot", "phong (no strokes)", {"shader": SHADER.basic}), ("blob (no uv)", "phong (no strokes)", {"shader": SHADER.basic}),
+        ("torus knot (no uv)", "phong (no strokes)", {"shader": SHADER.basic})]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=24)
+    ap.add_argument("--size", type=int, default=512)
+    ap.add_argument("--out", default="bench/results")
+    ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
+    ap.add_argument("--only", default="", help="only the rows whose mapping contains this text")
+    args = ap.parse_args(argv)
+    from hatchgen.benchkit import cpu_name
+    from hatchgen.io.atomic import atomic_write_bytes
+    from renderer.bench.sweep import WINDOW, Truths
+    from renderer.gpu.pipeline import Renderer
+    from renderer.measure.turntable import excess_flicker, flicker, render_turntable
+    from renderer.meshes import load_mesh
+    from renderer.meshes.shapes import blob, torus_knot
+    from renderer.scene import parse_scene
+
+    meshes = {"teapot": load_mesh("teapot", tessellation=12), "blob (no uv)": blob(6),
+              "torus knot (no uv)": torus_knot()}
+    lines = []
+    with Renderer() as renderer:
+        gl = renderer.ctx.info["GL_RENDERER"]
+        truths = Truths(renderer)
+        for name, mapping, style in (r for r in ROWS if args.only in r[1]):
+            scene = parse_scene({"output": {"size": [args.size, args.size]}, "style": style})
+            test = render_turntable(renderer, scene, frames=args.frames, degrees=360.0, mesh=meshes[name])
+            truth = truths.turntable(scene, frames=args.frames, degrees=360.0, mesh=meshes[name])
+            lines.append(f"| {name} | {mapping} | {flicker(test, window=WINDOW):.4f} | "
+                         f"{flicker(truth, window=WINDOW):.4f} | {excess_flicker(test, truth, window=WINDOW):.4f} |")
+            print(lines[-1], file=sys.stderr, flush=True)
+    date = dt.date.today().isoformat()
+    head = [f"# Turntable flicker against each mesh's ground truth, {date}", "",
+            f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
+            f"- {args.frames}-frame turntables over 360° at {args.size}², {WINDOW}x{WINDOW} blocks, default shading; "
+            "truth: renderer.bench.sweep.truth_scene (4x supersampled, aniso16, per-fragment lighting, "
+            "area-downsampled); excess = mean |Δ frame − Δ truth|", "",
+            "| mesh | mapping | flicker | truth's flicker | excess flicker |", "|---|---|---|---|---|"]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / (f"excess_flicker_{date}" + (f"-{args.label}" if args.label else "") + ".md")
+    atomic_write_bytes(path, ("\n".join(head + lines) + "\n").encode())
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
