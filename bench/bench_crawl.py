@@ -24,7 +24,7 @@ import datetime as dt
 import sys
 from pathlib import Path
 
-from hatchgen.benchkit import cpu_name
+from hatchgen.benchkit import cpu_name, write_text
 from renderer.scene.shaders import SHADER
 
 MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
@@ -80,7 +80,6 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="bench/results")
     ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
     args = ap.parse_args(argv)
-    from hatchgen.io.atomic import atomic_write_bytes
     from renderer.gpu.pipeline import Renderer
     from renderer.meshes import load_mesh
     from renderer.meshes.shapes import blob, torus_knot
@@ -109,10 +108,8 @@ def main(argv=None) -> int:
             f"- teapot uv, sides: |dP/du| / |dP/dv| = {anisotropy:.2f} (area-weighted median; u runs up the body)", "",
             "| mesh | mapping | flicker | compensated | flicker, still shading | compensated, still shading |",
             "|---|---|---|---|---|---|"]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / (f"crawl_{date}" + (f"-{args.label}" if args.label else "") + ".md")
-    atomic_write_bytes(path, ("\n".join(head + lines) + "\n").encode())
+    path = write_text(Path(args.out) / (f"crawl_{date}" + (f"-{args.label}" if args.label else "") + ".md"),
+                      "\n".join(head + lines) + "\n")
     print(f"wrote {path}")
     return 0
 

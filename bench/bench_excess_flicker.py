@@ -40,8 +40,7 @@ def main(argv=None) -> int:
     ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
     ap.add_argument("--only", default="", help="only the rows whose mapping contains this text")
     args = ap.parse_args(argv)
-    from hatchgen.benchkit import cpu_name
-    from hatchgen.io.atomic import atomic_write_bytes
+    from hatchgen.benchkit import cpu_name, write_text
     from renderer.bench.sweep import WINDOW, Truths
     from renderer.gpu.pipeline import Renderer
     from renderer.measure.turntable import excess_flicker, flicker, render_turntable
@@ -69,10 +68,8 @@ def main(argv=None) -> int:
             "truth: renderer.bench.sweep.truth_scene (4x supersampled, aniso16, per-fragment lighting, "
             "area-downsampled); excess = mean |Δ frame − Δ truth|", "",
             "| mesh | mapping | flicker | truth's flicker | excess flicker |", "|---|---|---|---|---|"]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / (f"excess_flicker_{date}" + (f"-{args.label}" if args.label else "") + ".md")
-    atomic_write_bytes(path, ("\n".join(head + lines) + "\n").encode())
+    path = write_text(Path(args.out) / (f"excess_flicker_{date}" + (f"-{args.label}" if args.label else "") + ".md"),
+                      "\n".join(head + lines) + "\n")
     print(f"wrote {path}")
     return 0
 
