@@ -39,8 +39,13 @@ def uniform_values(scene, setup: dict) -> dict:
         "uCool": scene.gooch.cool, "uWarm": scene.gooch.warm, "uAlpha": scene.gooch.alpha,
         "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
         "uScreenTile": st.atlas_size / st.uv_scale[0], "uStrokeDensity": st.stroke_density,
-        "uPixelFootprint": 2.0 / (float(setup["projection"][1][1]) * scene.output.size[1]),
+        "uPixelFootprint": pixel_footprint(scene, setup),
     }
+
+
+def pixel_footprint(scene, setup: dict) -> float:
+    """Side of a pixel at clip w = 1 on a plane facing the camera: ``2 / (P[1][1] H)`` (``uPixelFootprint``)."""
+    return 2.0 / (float(setup["projection"][1][1]) * scene.output.size[1])
 
 
 def mapping_levels(scene, setup: dict, *, size: int, levels: int) -> tuple:
@@ -73,7 +78,7 @@ def mapping_levels(scene, setup: dict, *, size: int, levels: int) -> tuple:
     (0, 0)
     """
     depth = max(math.hypot(*setup["eye"]) - 0.5, 1e-6)
-    level = math.log2(depth * uniform_values(scene, setup)["uPixelFootprint"] * scene.style.stroke_density * size)
+    level = math.log2(depth * pixel_footprint(scene, setup) * scene.style.stroke_density * size)
     fine = int(min(max(math.floor(level), 0), max(levels - 2, 0)))
     return fine, min(fine + 1, levels - 1)
 
