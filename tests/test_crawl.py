@@ -67,3 +67,41 @@ def test_depth_level_crawls_less_than_the_screen_level(renderer, gl_ctx, bumpy):
     _, depth = turntable(renderer, bumpy, frames=6, **still)
     _, screen = turntable(renderer, bumpy, frames=6, mapping_level="screen", **still)
     assert depth < 0.8 * screen, (depth, screen)
+
+
+def compensated_excess_of(renderer, mesh, frames=4, **style):
+    """The compensated excess of a short turntable against its ground truth (renderer.bench.sweep.Truths)."""
+    from renderer.bench.sweep import Truths
+
+    scene = parse_scene({"output": {"size": [128, 128]}, "style": style})
+    data = list(crawl.turntable_geometry(renderer, scene, frames=frames, degrees=6.0, mesh=mesh))
+    images, positions, masks, vps = (list(x) for x in zip(*data))
+    truth = Truths(renderer).turntable(scene, frames=frames, degrees=6.0, mesh=mesh)
+    return crawl.compensated_excess(images, truth, positions, masks, vps)
+
+
+def test_compensated_excess_sees_crawl_not_the_shading(renderer, gl_ctx, bumpy):
+    """Against the truth the view-dependent shading cancels (Phong with highlights leaves almost nothing);
+    strokes fixed on the screen slide over the surface and leave several times what the object-space
+    strokes do."""
+    phong = compensated_excess_of(renderer, bumpy, shader=SHADER.basic)
+    fixed = compensated_excess_of(renderer, bumpy)
+    sliding = compensated_excess_of(renderer, bumpy, direction="screen")
+    assert phong < 0.2 * fixed, (phong, fixed)
+    assert sliding > 2 * fixed, (sliding, fixed)
+
+
+def test_compensated_excess_counts_only_blocks_seen_in_both():
+    """A surface hidden in one frame of the pair does not count; frames and truth must pair up."""
+    h = w = 8
+    ys, xs = np.mgrid[0:h, 0:w]
+    pos = np.stack([(xs + 0.5) / w * 2 - 1, 1 - (ys + 0.5) / h * 2, np.zeros((h, w))], -1)
+    other = pos.copy()
+    other[:, :4, 2] = 5.0
+    mask = np.ones((h, w), bool)
+    frames = [np.zeros((h, w)), np.where(xs < 4, 1.0, 0.5)]       # changes by 1 (hidden) and by 0.5 (seen)
+    truth = [np.zeros((h, w))] * 2
+    geometry = ([other, pos], [mask, mask], [np.eye(4)] * 2)
+    assert crawl.compensated_excess(frames, truth, *geometry, window=4) == 0.5
+    with pytest.raises(ValueError, match="differ in length"):
+        crawl.compensated_excess(frames, truth[:1], *geometry, window=4)

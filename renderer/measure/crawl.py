@@ -43,8 +43,8 @@ import numpy as np
 
 from hatchgen.pixels import block_sum, brightness
 
-__all__ = ["project", "visible_in_both", "warp", "pair_difference", "compensated_flicker",
-           "turntable_geometry"]
+__all__ = ["project", "visible_in_both", "warp", "pair_residual", "pair_difference", "compensated_flicker",
+           "compensated_excess", "turntable_geometry"]
 
 
 def project(position, view_projection, size) -> np.ndarray:
@@ -102,11 +102,14 @@ def warp(image_a, coords) -> np.ndarray:
     return top * (1 - fy) + bottom * fy
 
 
-def pair_difference(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a, *,
-                    window=8, tolerance=3.0) -> dict:
-    """Compensated flicker of one frame pair (module docstring): ``difference`` and ``blocks`` (the count).
+def pair_residual(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a, *,
+                  window=8, tolerance=3.0) -> tuple:
+    """Block residuals of one frame pair: ``(residual, full)``, both (H // window, W // window).
 
-    Images are (H, W) brightness in [0, 1] (or frames :func:`hatchgen.pixels.brightness` accepts).
+    ``residual`` is the block mean of ``frame b - warped frame a`` (the module docstring's warp; 0 where
+    not visible in both), ``full`` marks the blocks whose pixels are all visible in both frames; only
+    those count. Images are (H, W) brightness in [0, 1] (or frames :func:`hatchgen.pixels.brightness`
+    accepts).
     """
     a, b = brightness(image_a), brightness(image_b)
     h, w = b.shape
@@ -115,10 +118,21 @@ def pair_difference(image_a, image_b, position_a, mask_a, position_b, mask_b, vi
     warped = np.where(valid, warp(a, coords), 0.0)
     hb, wb = h // window * window, w // window * window
     full = block_sum(valid[:hb, :wb].astype(np.float64), window) == window * window
+    residual = block_sum(np.where(valid, b, 0.0)[:hb, :wb] - warped[:hb, :wb], window) / (window * window)
+    return residual, full
+
+
+def pair_difference(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a, *,
+                    window=8, tolerance=3.0) -> dict:
+    """Compensated flicker of one frame pair (module docstring): ``difference`` and ``blocks`` (the count).
+
+    Images are (H, W) brightness in [0, 1] (or frames :func:`hatchgen.pixels.brightness` accepts).
+    """
+    residual, full = pair_residual(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a,
+                                   window=window, tolerance=tolerance)
     if not full.any():
         return {"difference": 0.0, "blocks": 0}
-    diff = block_sum(np.where(valid, b, 0.0)[:hb, :wb] - warped[:hb, :wb], window) / (window * window)
-    return {"difference": float(np.abs(diff[full]).mean()), "blocks": int(full.sum())}
+    return {"difference": float(np.abs(residual[full]).mean()), "blocks": int(full.sum())}
 
 
 def compensated_flicker(frames, positions, masks, view_projections, *, window=8, tolerance=3.0) -> float:
@@ -133,6 +147,45 @@ def compensated_flicker(frames, positions, masks, view_projections, *, window=8,
                             view_projections[k], window=window, tolerance=tolerance)
         total += d["difference"] * d["blocks"]
         blocks += d["blocks"]
+    return total / blocks if blocks else 0.0
+
+
+def compensated_excess(frames, truth_frames, positions, masks, view_projections, *, window=8,
+                       tolerance=3.0) -> float:
+    """Mean ``|residual of frames - residual of truth_frames|`` over the blocks visible in both frames of
+    each consecutive pair (block counts as weights): what the rendering adds *on the surface* beyond the
+    truth's own change there (its highlight and edge ramp moving, its shading turning with the light).
+
+    ``truth_frames`` are the same turntable rendered ideally (e.g. supersampled, area-downsampled to the
+    frames' size); both share one geometry (``positions``, ``masks``, ``view_projections`` per frame, from
+    :meth:`Renderer.gbuffer`). A rendering that differs from the truth by a pattern fixed on the surface
+    (another stroke drawing, a steady tone offset) scores 0; strokes that crawl, pop or shimmer do not.
+    0 for < 2 frames.
+
+    Examples
+    --------
+    A steady offset from the truth is not flicker; a pattern that moves with the screen is:
+
+    >>> h = w = 16
+    >>> ys, xs = np.mgrid[0:h, 0:w]
+    >>> pos = np.stack([(xs + 0.5) / w * 2 - 1, 1 - (ys + 0.5) / h * 2, np.zeros((h, w))], -1)
+    >>> truth = [np.full((h, w), 0.5)] * 2
+    >>> geometry = ([pos] * 2, [np.ones((h, w), bool)] * 2, [np.eye(4)] * 2)
+    >>> compensated_excess([np.full((h, w), 0.7)] * 2, truth, *geometry, window=4)
+    0.0
+    >>> moving = [(xs // 4 % 2).astype(float), ((xs + 4) // 4 % 2).astype(float)]
+    >>> compensated_excess(moving, truth, *geometry, window=4)
+    1.0
+    """
+    if len(frames) != len(truth_frames):
+        raise ValueError(f"frames and truth_frames differ in length: {len(frames)} vs {len(truth_frames)}")
+    total, blocks = 0.0, 0
+    for k in range(len(frames) - 1):
+        pair = (positions[k], masks[k], positions[k + 1], masks[k + 1], view_projections[k])
+        residual, full = pair_residual(frames[k], frames[k + 1], *pair, window=window, tolerance=tolerance)
+        truth, _ = pair_residual(truth_frames[k], truth_frames[k + 1], *pair, window=window, tolerance=tolerance)
+        total += float(np.abs(residual[full] - truth[full]).sum())
+        blocks += int(full.sum())
     return total / blocks if blocks else 0.0
 
 
