@@ -25,7 +25,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from hatchgen.benchkit import cpu_name  # noqa: E402
+from hatchgen.benchkit import cpu_name, results_stem  # noqa: E402
 
 MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
             "object, axes (before)": {"stroke_orientation": "axes"},
@@ -127,7 +127,7 @@ def main(argv=None) -> int:
     for r in rows:
         writer.writerow({"date": date, "renderer": gl, "cpu": cpu_name(),
                          **{k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()}})
-    stem = f"anymesh_{date}" + (f"-{args.label}" if args.label else "")
+    stem = results_stem("anymesh", date=date, label=args.label)
     atomic_write_bytes(out / f"{stem}.csv", buf.getvalue().encode())
     lines = [f"# Issue 16: stroke scale, seams, tone and flicker per mesh and mapping, {date}", "",
              f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",

@@ -20,11 +20,10 @@ date, the GL_RENDERER string and the CPU name.
 from __future__ import annotations
 
 import argparse
-import datetime as dt
 import sys
 from pathlib import Path
 
-from hatchgen.benchkit import cpu_name, write_text
+from hatchgen.benchkit import machine_header, machine_info, results_stem, write_text
 from renderer.scene.shaders import SHADER
 
 MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
@@ -92,7 +91,7 @@ def main(argv=None) -> int:
     anisotropy = side_anisotropy(teapot.positions, teapot.faces, teapot.uv)
     lines = []
     with Renderer() as renderer:
-        gl = renderer.ctx.info["GL_RENDERER"]
+        info = machine_info(gl_renderer=renderer.ctx.info["GL_RENDERER"])
         for name, mesh in meshes.items():
             extra = TEAPOT_UV if name == "teapot" else {}
             for mapping, style in {**MAPPINGS, **extra}.items():
@@ -101,14 +100,13 @@ def main(argv=None) -> int:
                 lines.append(f"| {name} | {mapping} | {a['flicker']:.4f} | {a['compensated']:.4f} | "
                              f"{b['flicker']:.4f} | {b['compensated']:.4f} |")
                 print(lines[-1], file=sys.stderr, flush=True)
-    date = dt.date.today().isoformat()
-    head = [f"# Stroke crawl: plain and motion-compensated turntable flicker, {date}", "",
-            f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
-            f"- {args.frames}-frame turntables at 512², 8x8 blocks; 'still shading': highlights and silhouettes off",
-            f"- teapot uv, sides: |dP/du| / |dP/dv| = {anisotropy:.2f} (area-weighted median; u runs up the body)", "",
+    head = [machine_header(info, title=f"Stroke crawl: plain and motion-compensated turntable flicker, {info['date']}",
+                           notes=[f"{args.frames}-frame turntables at 512², 8x8 blocks; 'still shading': highlights "
+                                  "and silhouettes off", f"teapot uv, sides: |dP/du| / |dP/dv| = {anisotropy:.2f} "
+                                  "(area-weighted median; u runs up the body)"]), "",
             "| mesh | mapping | flicker | compensated | flicker, still shading | compensated, still shading |",
             "|---|---|---|---|---|---|"]
-    path = write_text(Path(args.out) / (f"crawl_{date}" + (f"-{args.label}" if args.label else "") + ".md"),
+    path = write_text(Path(args.out) / f"{results_stem('crawl', date=info['date'], label=args.label)}.md",
                       "\n".join(head + lines) + "\n")
     print(f"wrote {path}")
     return 0

@@ -24,7 +24,6 @@ date, the GL_RENDERER string and the CPU name.
 from __future__ import annotations
 
 import argparse
-import datetime as dt
 import sys
 from pathlib import Path
 
@@ -48,7 +47,7 @@ def main(argv=None) -> int:
     ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
     ap.add_argument("--only", default="", help="only the rows whose mapping contains this text")
     args = ap.parse_args(argv)
-    from hatchgen.benchkit import cpu_name, write_text
+    from hatchgen.benchkit import machine_header, machine_info, results_stem, write_text
     from renderer.bench.sweep import DEGREES_PER_FRAME, WINDOW, Truths
     from renderer.gpu.pipeline import Renderer
     from renderer.measure.crawl import compensated_excess, compensated_flicker, turntable_geometry
@@ -62,7 +61,7 @@ def main(argv=None) -> int:
     degrees = (DEGREES_PER_FRAME if args.degrees_per_frame is None else args.degrees_per_frame) * args.frames
     lines = []
     with Renderer() as renderer:
-        gl = renderer.ctx.info["GL_RENDERER"]
+        info = machine_info(gl_renderer=renderer.ctx.info["GL_RENDERER"])
         truths = Truths(renderer)
         for name, mapping, style in (r for r in ROWS if args.only in r[1]):
             scene = parse_scene({"output": {"size": [args.size, args.size]}, "style": style})
@@ -75,18 +74,16 @@ def main(argv=None) -> int:
                          f"{compensated_flicker(truth, positions, masks, vps, window=WINDOW):.4f} | "
                          f"{compensated_excess(test, truth, positions, masks, vps, window=WINDOW):.4f} |")
             print(lines[-1], file=sys.stderr, flush=True)
-    date = dt.date.today().isoformat()
-    head = [f"# Turntable flicker against each mesh's ground truth, {date}", "",
-            f"- GL_RENDERER: `{gl}`", f"- CPU: {cpu_name()}",
-            f"- {args.frames}-frame turntables over {degrees:g}° ({degrees / args.frames:g}° a frame) at {args.size}², "
+    head = [machine_header(info, title=f"Turntable flicker against each mesh's ground truth, {info['date']}", notes=[
+            f"{args.frames}-frame turntables over {degrees:g}° ({degrees / args.frames:g}° a frame) at {args.size}², "
             f"{WINDOW}x{WINDOW} blocks, default shading; truth: renderer.bench.sweep.truth_scene (4x supersampled, "
             "aniso16, per-fragment lighting, area-downsampled); excess = mean |Δ frame − Δ truth|; compensated: "
             "frame k warped onto frame k+1 with the exact geometry first (renderer.measure.crawl), over the blocks "
-            "seen in both; compensated excess = mean |residual − truth's residual|", "",
+            "seen in both; compensated excess = mean |residual − truth's residual|"]), "",
             "| mesh | mapping | flicker | truth's flicker | excess flicker | compensated | truth's compensated | "
             "compensated excess |", "|---|---|---|---|---|---|---|---|"]
-    path = write_text(Path(args.out) / (f"excess_flicker_{date}" + (f"-{args.label}" if args.label else "") + ".md"),
-                      "\n".join(head + lines) + "\n")
+    stem = results_stem("excess_flicker", date=info["date"], label=args.label)
+    path = write_text(Path(args.out) / f"{stem}.md", "\n".join(head + lines) + "\n")
     print(f"wrote {path}")
     return 0
 

@@ -21,7 +21,7 @@ import sys
 import time
 from pathlib import Path
 
-from hatchgen.benchkit import cpu_name
+from hatchgen.benchkit import cpu_name, results_stem
 from hatchgen.names import PRESET
 from renderer.scene.shaders import SHADER
 
@@ -115,7 +115,7 @@ def main(argv=None) -> int:
         row["cpu_vs_phong"] = round(row["cpu_ms"] / phong_cpu, 3)
 
     date = dt.date.today().isoformat()
-    stem = f"shaders_{date}" + (f"-{args.label}" if args.label else "")
+    stem = results_stem("shaders", date=date, label=args.label)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     from hatchgen.io.atomic import atomic_write_bytes

@@ -41,7 +41,7 @@ from hatchgen.io.atomic import atomic_write_bytes
 
 __all__ = [
     "BASE_COLUMNS", "MACHINE_COLUMNS", "STAR", "cpu_name", "gpu_name", "machine_info", "pareto_mask",
-    "mark_pareto", "format_cell", "csv_text", "write_csv", "markdown_table", "machine_header", "write_text",
+    "mark_pareto", "format_cell", "csv_text", "write_csv", "markdown_table", "machine_header", "write_text", "results_stem",
     "plot_pareto", "growth_exponent",
 ]
 
@@ -222,6 +222,17 @@ def write_text(path, text: str) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def results_stem(name: str, *, date: str, label: str = "") -> str:
+    """The file stem of a dated results file: ``name_date``, then ``-label`` for a second run on one date.
+
+    Examples
+    --------
+    >>> results_stem("crawl", date="2026-12-15"), results_stem("crawl", date="2026-12-15", label="2deg")
+    ('crawl_2026-12-15', 'crawl_2026-12-15-2deg')
+    """
+    return f"{name}_{date}" + (f"-{label}" if label else "")
 
 
 def write_csv(path, rows, *, columns) -> Path:

@@ -43,7 +43,7 @@ import numpy as np
 
 from hatchgen.pixels import block_sum, brightness
 
-__all__ = ["project", "visible_in_both", "warp", "pair_residual", "pair_difference", "compensated_flicker",
+__all__ = ["project", "visible_in_both", "warp", "pair_residuals", "pair_difference", "compensated_flicker",
            "compensated_excess", "turntable_geometry"]
 
 
@@ -102,24 +102,29 @@ def warp(image_a, coords) -> np.ndarray:
     return top * (1 - fy) + bottom * fy
 
 
-def pair_residual(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a, *,
-                  window=8, tolerance=3.0) -> tuple:
-    """Block residuals of one frame pair: ``(residual, full)``, both (H // window, W // window).
+def pair_residuals(image_pairs, position_a, mask_a, position_b, mask_b, view_projection_a, *, window=8,
+                   tolerance=3.0) -> tuple:
+    """Block residuals of frame pairs that share one geometry: ``([residual, ...], full)``, each
+    (H // window, W // window).
 
-    ``residual`` is the block mean of ``frame b - warped frame a`` (the module docstring's warp; 0 where
-    not visible in both), ``full`` marks the blocks whose pixels are all visible in both frames; only
-    those count. Images are (H, W) brightness in [0, 1] (or frames :func:`hatchgen.pixels.brightness`
-    accepts).
+    ``image_pairs`` is a sequence of ``(image_a, image_b)`` seen through the same two frames (e.g. a
+    render and its ground truth); the warp and the visibility test (module docstring) are computed once.
+    ``residual`` is the block mean of ``image b - warped image a`` (0 where not visible in both), ``full``
+    marks the blocks whose pixels are all visible in both frames; only those count. Images are (H, W)
+    brightness in [0, 1] (or frames :func:`hatchgen.pixels.brightness` accepts).
     """
-    a, b = brightness(image_a), brightness(image_b)
-    h, w = b.shape
-    coords = project(position_b, view_projection_a, (a.shape[1], a.shape[0]))
+    ha, wa = np.asarray(mask_a).shape
+    h, w = np.asarray(mask_b).shape
+    coords = project(position_b, view_projection_a, (wa, ha))
     valid = visible_in_both(coords, position_b, mask_b, position_a, mask_a, tolerance=tolerance)
-    warped = np.where(valid, warp(a, coords), 0.0)
     hb, wb = h // window * window, w // window * window
     full = block_sum(valid[:hb, :wb].astype(np.float64), window) == window * window
-    residual = block_sum(np.where(valid, b, 0.0)[:hb, :wb] - warped[:hb, :wb], window) / (window * window)
-    return residual, full
+    residuals = []
+    for image_a, image_b in image_pairs:
+        warped = np.where(valid, warp(brightness(image_a), coords), 0.0)
+        b = np.where(valid, brightness(image_b), 0.0)
+        residuals.append(block_sum(b[:hb, :wb] - warped[:hb, :wb], window) / (window * window))
+    return residuals, full
 
 
 def pair_difference(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a, *,
@@ -128,8 +133,8 @@ def pair_difference(image_a, image_b, position_a, mask_a, position_b, mask_b, vi
 
     Images are (H, W) brightness in [0, 1] (or frames :func:`hatchgen.pixels.brightness` accepts).
     """
-    residual, full = pair_residual(image_a, image_b, position_a, mask_a, position_b, mask_b, view_projection_a,
-                                   window=window, tolerance=tolerance)
+    (residual,), full = pair_residuals([(image_a, image_b)], position_a, mask_a, position_b, mask_b,
+                                       view_projection_a, window=window, tolerance=tolerance)
     if not full.any():
         return {"difference": 0.0, "blocks": 0}
     return {"difference": float(np.abs(residual[full]).mean()), "blocks": int(full.sum())}
@@ -181,9 +186,9 @@ def compensated_excess(frames, truth_frames, positions, masks, view_projections,
         raise ValueError(f"frames and truth_frames differ in length: {len(frames)} vs {len(truth_frames)}")
     total, blocks = 0.0, 0
     for k in range(len(frames) - 1):
-        pair = (positions[k], masks[k], positions[k + 1], masks[k + 1], view_projections[k])
-        residual, full = pair_residual(frames[k], frames[k + 1], *pair, window=window, tolerance=tolerance)
-        truth, _ = pair_residual(truth_frames[k], truth_frames[k + 1], *pair, window=window, tolerance=tolerance)
+        (residual, truth), full = pair_residuals(
+            [(frames[k], frames[k + 1]), (truth_frames[k], truth_frames[k + 1])], positions[k], masks[k],
+            positions[k + 1], masks[k + 1], view_projections[k], window=window, tolerance=tolerance)
         total += float(np.abs(residual[full] - truth[full]).sum())
         blocks += int(full.sum())
     return total / blocks if blocks else 0.0
