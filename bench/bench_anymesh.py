@@ -4,7 +4,8 @@ Meshes (renderer.meshes.shapes): the reference sphere, the sphere with uv x 0.05
 a colour-texture-style atlas, the displaced blob and the torus knot (no uv), and the uv-mapped teapot.
 Mappings: the default (object space, strokes along the height level sets, mip level from the depth), the
 same with ``mapping_level = "screen"`` (the GPU's level, the earlier behaviour), with
-``stroke_orientation = "axes"`` (the earlier default: each projection's own axes), ``direction =
+``stroke_orientation = "axes"`` (the earlier default: each projection's own axes), with
+``stroke_orientation = "drawn"`` (the atlas as drawn, mirrored by the side faced), ``direction =
 "surface"``, and ``mapping = "uv"`` (the mesh's uv; the box projection for meshes without uv); for
 the flicker also the stroke-free Phong render (``shader = "basic"``: how much of the flicker is the
 geometry moving). Default settings at ``--size`` (768²) for scale and seams
@@ -29,6 +30,7 @@ from hatchgen.benchkit import cpu_name, results_stem  # noqa: E402
 
 MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
             "object, axes (before)": {"stroke_orientation": "axes"},
+            "object, drawn": {"stroke_orientation": "drawn"},
             "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
 PHONG = "phong (no strokes)"
 
@@ -98,7 +100,8 @@ def main(argv=None) -> int:
         for name, mesh in test_meshes().items():
             variant = name.startswith("sphere ")   # the sphere variants differ only in uv
             for mapping, style in MAPPINGS.items():
-                if variant and mapping in ("surface", "object, axes (before)", "object, screen level (before)"):
+                if variant and mapping in ("surface", "object, axes (before)", "object, screen level (before)",
+                                           "object, drawn"):
                     continue
                 row = {"mesh": name, "mapping": mapping, **measure(renderer, mesh, style, size=args.size,
                                                                    flicker_frames=args.flicker_frames)}

@@ -49,6 +49,8 @@ CONFIGS = [
     ("penink mapping object + direction surface highlights", SHADER.penink, {"direction": "surface"}),
     ("penink mapping object, stroke_orientation axes (the earlier default) highlights", SHADER.penink,
      {"stroke_orientation": "axes"}),
+    ("penink mapping object, stroke_orientation drawn (steadier under a turntable) highlights", SHADER.penink,
+     {"stroke_orientation": "drawn"}),
     ("penink mapping object, mapping_level screen (the GPU's mip level, before) highlights", SHADER.penink,
      {"mapping_level": "screen"}),
     ("penink mapping object + direction surface, mapping_level screen (before) highlights", SHADER.penink,

@@ -37,7 +37,11 @@ out float vMappingLevel;
 #ifndef VERTEX_LIGHTING
 uniform vec3 uEye;
 #endif
+#ifdef MAPPING_DRAWN
+#define GRAZING_LEVELS 0.0        // isotropic: the whole foreshortening (README, "At the project's flicker step")
+#else
 #define GRAZING_LEVELS 2.0
+#endif
 #endif
 #if defined VERTEX_LIGHTING && defined SHADER_BASIC
 #include <basic_pars>

@@ -31,7 +31,7 @@ def scene_program_features(scene, fragment: str, *, tones) -> tuple:
     features = set(effects(scene))
     values = {}
     if fragment == SHADER.gbuffer:
-        features = ({f for f in features if f.startswith("SHADER_") or f in ("MAPPING_OBJECT", "MAPPING_AXES")}
+        features = ({f for f in features if f.startswith("SHADER_") or f in ("MAPPING_OBJECT", "MAPPING_AXES", "MAPPING_DRAWN")}
                     | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"})
     elif "MODE_ARRAY" in features:
         count = tones()

@@ -44,6 +44,7 @@ FEATURES = {
     "MODE_THRESHOLD": ("shader", "pen-and-ink: one threshold texture (tone at which each texel inks), AA smoothstep"),
     "DIRECTION_SURFACE": ("shader", "pen-and-ink: atlas lookup rotated per fragment to follow the mesh's direction field"),
     "MAPPING_AXES": ("shader", "pen-and-ink, mapping object: strokes along each projection's own axes ([style].stroke_orientation = axes)"),
+    "MAPPING_DRAWN": ("shader", "pen-and-ink, mapping object: the atlas as drawn on every projection, mirrored by the side faced, isotropic mip level ([style].stroke_orientation = drawn)"),
     "MAPPING_OBJECT": ("shader", "pen-and-ink: atlas projected along the object axis the normal faces most, at [style].stroke_density, strokes along the height level sets (one fetch)"),
     "MAPPING_LEVEL": ("shader", "pen-and-ink, mapping object, trilinear: the mip level from the vertex stage, set by the distance (not the view angle) and raised only at grazing angles"),
     "DIRECTION_SCREEN": ("shader", "pen-and-ink: atlas looked up in screen space (fixed stroke direction on the page)"),

@@ -91,8 +91,8 @@ def effects(scene) -> frozenset:
             out.add(f"DIRECTION_{st.direction.upper()}")
         if st.mode != "seed" and st.mapping == "object" and st.direction != "screen":
             out.add("MAPPING_OBJECT")
-            if st.stroke_orientation == "axes" and st.direction != "surface":
-                out.add("MAPPING_AXES")
+            if st.stroke_orientation in ("axes", "drawn") and st.direction != "surface":
+                out.add(f"MAPPING_{st.stroke_orientation.upper()}")
     if st.paper_texture == "grain":
         out.add("PAPER_GRAIN")
     if scene.parts:

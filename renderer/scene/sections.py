@@ -36,7 +36,7 @@ MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: the mapping's axes, the mesh's field, the page
 MAPPINGS = ("object", "uv")                         # atlas coordinates: object-space projections, the mesh's uv
-STROKE_ORIENTATIONS = ("level", "axes")             # mapping object: height level sets (rings on tops), projection axes
+STROKE_ORIENTATIONS = ("level", "axes", "drawn")    # mapping object: height level sets (rings on tops), projection axes, the atlas as drawn
 MAPPING_LEVELS = ("depth", "screen")                # mapping object: mip level from the depth, or the GPU's (screen derivatives)
 PAPER_TEXTURES = ("none", "grain")
 THRESHOLD_CALIBRATIONS = ("nearest", "bilinear")  # threshold mode: fast and fine / tone-exact as drawn
@@ -125,8 +125,10 @@ class StyleSection:
     stroke_density: float = key("number", 2.0, "mapping object: atlas tiles per unit length (the mesh fits a unit "
                                 "sphere)", lo=1e-3, hi=1e4)
     stroke_orientation: str = key("choice", "level", "mapping object: hatching along the level sets of the height "
-                                  "(rings on tops; projections meet without seams) or along each projection's own "
-                                  "axes (the earlier default)", choices=STROKE_ORIENTATIONS)
+                                  "(rings on tops; projections meet without seams), along each projection's own "
+                                  "axes (the earlier default), or the atlas as drawn on every projection, mirrored by "
+                                  "the side faced (diagonal cross-hatching: steadier under a turntable, seams where "
+                                  "tops meet sides)", choices=STROKE_ORIENTATIONS)
     mapping_level: str = key("choice", "depth", "mapping object, array mode, trilinear: the mip level from the depth "
                              "(texels per pixel facing the camera, raised only at grazing angles: steady under a "
                              "turntable) or the GPU's own from the screen derivatives (moves with the view angle)",

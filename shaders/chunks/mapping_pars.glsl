@@ -18,6 +18,13 @@
 // orientation, u along s and v along t (upright on the sides), and the Y projection is not rotated.
 // MAPPING_AXES ([style].stroke_orientation = "axes", the earlier default): planes (y, z), (x, z), (y, x)
 // unrotated: upright strokes on the sides, along x on tops; X|Y borders continue, Y|Z cross at 90 degrees.
+// MAPPING_DRAWN ([style].stroke_orientation = "drawn"): the atlas as drawn on every projection, no turn and
+// no rotation, so the atlas's texel grid lies along the projection's axes; on the sides s is mirrored by
+// the side faced, (s, t) = (sign(N.x) z, y) and (-sign(N.z) x, y), so the atlas keeps one handedness seen
+// from outside and a diagonal hatch meets its X | Z neighbour at the same angle where the normal is
+// horizontal. Steadier under a turntable than the level sets (README, "At the project's flicker step":
+// the turned atlas and the rotated cells shimmer), but the hatch crosses where a top meets a side.
+// Its mip level is isotropic (mesh.vert: GRAZING_LEVELS 0).
 //
 // One fetch per fragment (on llvmpipe a second trilinear fetch costs ~0.3x Phong, and a branch skipping
 // it where its weight is 0 saves nothing): each fragment takes the projection its normal faces most, the
@@ -69,6 +76,9 @@ vec3 mapCellHash;   // per-cell random numbers in [0, 1)
 vec2 plane_st(vec3 p, int axis) {
 #if defined DIRECTION_SURFACE || defined MAPPING_AXES
     return axis == 0 ? p.yz : (axis == 1 ? p.xz : p.yx);     // surface: the field turns them anyway
+#elif defined MAPPING_DRAWN
+    return axis == 0 ? vec2(mapN.x < 0.0 ? -p.z : p.z, p.y)
+                     : (axis == 1 ? p.xz : vec2(mapN.z < 0.0 ? p.x : -p.x, p.y));
 #else
     return axis == 0 ? p.zy : (axis == 1 ? p.xz : p.xy);
 #endif
@@ -76,7 +86,11 @@ vec2 plane_st(vec3 p, int axis) {
 
 // the 45-degree turn (uMappingTurn = 1): the atlas's first hatch (level sets of u + v) runs along s
 vec2 st_to_uv(vec2 st) {
+#ifdef MAPPING_DRAWN
+    return st;
+#else
     return uMappingTurn > 0.5 ? vec2(st.y + st.x, st.y - st.x) * 0.70710678 : st;
+#endif
 }
 
 vec3 cell_hash(vec3 cell) {      // spatial hash of an object-space cell -> three numbers in [0, 1)
@@ -147,7 +161,7 @@ vec2 projection_uv(int axis) {
     vec2 st = plane_st(mapP, axis);
 #ifdef DIRECTION_SURFACE
     bool turned = true;
-#elif defined MAPPING_AXES
+#elif defined MAPPING_AXES || defined MAPPING_DRAWN
     bool turned = false;
 #else
     bool turned = axis == 1 && uMappingTurn > 0.5;
