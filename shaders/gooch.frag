@@ -13,8 +13,7 @@ uniform float uBeta;
 uniform vec3 uKs;
 #endif
 #ifdef SILHOUETTES
-#include <ramp_pars>
-uniform sampler2D uEdgeRamp;
+#include <edge_pars>
 #endif
 out vec4 fragColor;
 
@@ -29,7 +28,7 @@ void main() {
 #endif
     color = clamp(color, 0.0, 1.0);
 #ifdef SILHOUETTES
-    color *= ramp_at(uEdgeRamp, viewTerm);
+    color *= edge_factor(viewTerm);
 #endif
     fragColor = vec4(color, 1.0);
 }

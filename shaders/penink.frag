@@ -17,8 +17,7 @@
 #include <direction_pars>
 #endif
 #ifdef SILHOUETTES
-#include <ramp_pars>
-uniform sampler2D uEdgeRamp;
+#include <edge_pars>
 #endif
 uniform vec3 uInk;
 uniform vec3 uPaper;
@@ -42,7 +41,7 @@ void main() {
 #endif
     vec3 color = mix(uInk, uPaper, intensity);
 #ifdef SILHOUETTES
-    color *= ramp_at(uEdgeRamp, viewTerm);
+    color *= edge_factor(viewTerm);
 #endif
     fragColor = vec4(color, 1.0);
 }

@@ -10,7 +10,7 @@ uniform vec3 uKs;
 uniform sampler2D uSpecularRamp;
 #endif
 #ifdef SILHOUETTES
-uniform sampler2D uEdgeRamp;
+#include <edge_pars>
 #endif
 out vec4 fragColor;
 
@@ -21,7 +21,7 @@ void main() {
     color += uKs * ramp_at(uSpecularRamp, specTerm);
 #endif
 #ifdef SILHOUETTES
-    color *= ramp_at(uEdgeRamp, viewTerm);
+    color *= edge_factor(viewTerm);
 #endif
     fragColor = vec4(clamp(color, 0.0, 1.0), 1.0);
 }

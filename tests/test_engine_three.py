@@ -47,6 +47,7 @@ def pages(tmp_path_factory):
         **{f"lod{k}_tone{t}": f"mesh=plane&size={SIZE}&antialias=0&lod={k}&tone={t}" for k, t in LOD_PAGES},
         **{f"toon{n}": f"mesh=sphere&{view}&antialias=0&material=toon&bands={n}&background={RED}" for n in BANDS},
         "teapot": f"size={SIZE}",
+        "box": f"mesh=box&size={SIZE}&antialias=0&background={RED}",
         "teapot_fetch_all": f"size={SIZE}&fetch=all",
         # the same sphere lit by a far point light, a spot light and an added ambient light
         **{f"lighting_{kind}": f"mesh=sphere&{view.replace(light, far)}&antialias=0&material=lighting&lighttype={kind}"
@@ -92,6 +93,24 @@ def test_sphere_tone_curve_is_monotone_and_matches_hatchrender(pages, renderer):
     worst = max(abs(a - b) for a, b in both)
     assert worst <= 0.05, f"three.js differs from hatchrender's array mode by {worst:.3f} in a lighting bin"
     assert three["tonal_range"] > 0.5
+
+
+def test_a_flat_face_at_a_grazing_angle_keeps_its_hatching(pages, renderer):
+    """The default camera sees the box's top at N.V about 0.3, below the edge ramp's step everywhere: the
+    material keeps the edge ramp to a band along the silhouette (as hatchrender's edge_pars chunk), so the
+    top is hatched (the plain ramp at N.V inked all of it: mean brightness under 0.05)."""
+    from renderer.meshes import build_mesh
+
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    box = build_mesh(corners, np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]), name="box")
+    g = renderer.gbuffer(pages["scene"].replace(**{"camera.theta": 1.2, "camera.phi": 0.0, "camera.r": 3.5,
+                                                    "camera.fov": 40.0}), mesh=box)
+    top = g["mask"] & (g["normal"][..., 1] > 0.99)
+    top &= np.roll(top, 3, 0) & np.roll(top, -3, 0) & np.roll(top, 3, 1) & np.roll(top, -3, 1)   # away from its rim
+    image = pages["pages"]["box"]["image"]
+    assert top.sum() > 500 and not np.any(np.all(image[top] == (255, 0, 0), axis=-1)), "the box is not where expected"
+    assert brightness(image)[top].mean() > 0.3, f"the top face is {brightness(image)[top].mean():.3f} bright"
 
 
 def test_one_fetch_per_fragment_draws_what_fetching_every_layer_draws(pages):

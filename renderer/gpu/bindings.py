@@ -40,6 +40,7 @@ def uniform_values(scene, setup: dict) -> dict:
         "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
         "uScreenTile": st.atlas_size / st.uv_scale[0], "uStrokeDensity": st.stroke_density,
         "uPixelFootprint": pixel_footprint(scene, setup),
+        "uEdgeThreshold": st.edge_threshold, "uFrameHeight": float(scene.output.size[1]),
     }
 
 

@@ -90,12 +90,14 @@ uniform vec2 uvScale;
 varying vec3 vNormal;
 varying vec3 vViewPosition;
 varying vec2 vUv;
+varying vec2 vClipYW;
 void main() {
 	vUv = uv * uvScale;
 	vec4 mvPosition = modelViewMatrix * vec4(position, 1.0);
 	vViewPosition = -mvPosition.xyz;
 	vNormal = normalMatrix * normal;
 	gl_Position = projectionMatrix * mvPosition;
+	vClipYW = gl_Position.yw;
 }
 `;
 
@@ -129,9 +131,11 @@ uniform vec3 ink;
 uniform vec3 paper;
 uniform float shininess;
 uniform float toneOverride;
+uniform float edgeThreshold;
 varying vec3 vNormal;
 varying vec3 vViewPosition;
 varying vec2 vUv;
+varying vec2 vClipYW;
 
 ${layerFetch(layers, fetch)}
 float lightMean(vec3 color) { return dot(color, vec3(1.0 / 3.0)); }
@@ -151,6 +155,16 @@ float rampAt(sampler2D ramp, float x) {
 	int width = textureSize(ramp, 0).x;
 	int i = clamp(int(floor(x * float(width))), 0, width - 1);
 	return texelFetch(ramp, ivec2(i, 0), 0).r;
+}
+
+// the edge ramp at N.V kept to a band along the silhouette, as hatchrender's (shaders/chunks/edge_pars.glsl):
+// where N.V / |grad N.V| (pixels to N.V = 0) exceeds 8 % of the frame height (2 / |d ndc.y / d pixel|) the
+// index is raised above the threshold, so a flat face at a grazing angle keeps its hatching
+float edgeFactor(float viewTerm) {
+	float frameHeight = 2.0 / max(abs(dFdy(vClipYW.x / vClipYW.y)), 1e-9);
+	float slope = length(vec2(dFdx(viewTerm), dFdy(viewTerm)));
+	float distance = viewTerm / max(slope, 1e-9);
+	return rampAt(edgeRamp, max(viewTerm, edgeThreshold * distance / (0.08 * frameHeight)));
 }
 
 void main() {
@@ -216,7 +230,7 @@ void main() {
 	float intensity = dot(atlasTexel(toneLayer, vUv, ddx, ddy), toneWeights);
 	vec3 color = mix(ink, paper, intensity);
 #ifdef SILHOUETTES
-	color *= rampAt(edgeRamp, max(dot(N, V), 0.0));
+	color *= edgeFactor(max(dot(N, V), 0.0));
 #endif
 	gl_FragColor = vec4(color, 1.0);
 }
@@ -227,6 +241,12 @@ void main() {
 // so ink and paper are given to the shader as display (sRGB) values too
 function displayColor(value) {
 	return new THREE.Color(value).convertLinearToSRGB();
+}
+
+// where the edge ramp (0 ink .. 255 paper) steps: the first texel past half, as a fraction of its width
+function edgeStep(ramp) {
+	const i = ramp.findIndex((v) => v >= 128);
+	return (i < 0 ? ramp.length : i) / ramp.length;
 }
 
 function float(value) {
@@ -264,6 +284,7 @@ export function createHatchingMaterial({ atlas, uvScale = [1, 1], highlights = t
 		shininess: { value: shininess },
 		toneOverride: { value: tone === undefined ? -1 : tone },
 		edgeRamp: { value: null },
+		edgeThreshold: { value: edgeStep(atlas.edge_ramp) },
 	}]);
 	// merge() clones textures; give the material the atlas's own objects
 	uniforms.edgeRamp.value = atlas.edgeRamp;
