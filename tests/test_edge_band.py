@@ -44,3 +44,33 @@ def test_a_smooth_models_outline_band_is_kept(renderer, gl_ctx):
     assert band.sum() > 1000
     assert (image[band] < 0.2).mean() > 0.9, "the sphere's outline band lost its ink"
     assert (image[inside] < 0.2).mean() < 0.5, "ink beyond the band"
+
+
+def test_the_float64_reference_draws_the_same_band(renderer, gl_ctx):
+    """renderer.measure.reference.shade_toon with ``edge_band`` matches the toon render on the box within 2 / 255
+    (away from the rim, where the slope's estimate differs between 2 x 2 quads and central differences); the
+    seed's index (``edge_band=None``) inks the top instead."""
+    from hatchgen.presets import load_ramp
+    from renderer.measure import reference as ref
+
+    scene = parse_scene({"output": {"size": [256, 256]}, "style": {"shader": "toon", "highlights": False}})
+    st, m = scene.style, scene.material
+    mesh = _box()
+    image = renderer.render(scene, mesh=mesh).astype(np.float64) / 255
+    g = renderer.gbuffer(scene, mesh=mesh)
+    kw = dict(eye=g["eye"], light=g["light"][:3], light_w=g["light"][3],
+              material=ref.Material(m.emissive, m.ambient, m.diffuse, m.specular, m.shininess),
+              diffuse_ramp=load_ramp("diffuse", width=st.ramp_width, bands=st.diffuse_bands),
+              edge_ramp=load_ramp("edge", width=st.ramp_width, threshold=st.edge_threshold))
+    args = (g["position"].astype(np.float64), g["normal"].astype(np.float64))
+    banded = ref.shade_toon(*args, edge_band=(st.edge_threshold, scene.output.size[1], g["mask"]), **kw)
+    seed = ref.shade_toon(*args, **kw)
+    inner = g["mask"].copy()
+    for axis in (0, 1):
+        for step in (-3, 3):
+            inner &= np.roll(g["mask"], step, axis)
+    top = inner & (g["normal"][..., 1] > 0.99)
+    assert top.sum() > 1000
+    close = np.abs(image - banded).max(axis=-1) <= 2 / 255
+    assert close[inner].mean() > 0.98 and close[top].all()
+    assert seed[top].max() < 0.01 and image[top].min() > 0.2

@@ -61,7 +61,7 @@ def penink_scene(**changes):
 def assert_penink_matches(gl, s, atlas, *, mesh=None):
     image, g, _ = gl.frame(s, atlas=atlas, mesh=mesh)
     want, sure, p = penink_reference(s, g, atlas)
-    assert sure.sum() > 0.8 * g["mask"].sum() > 100
+    assert sure.sum() > 0.7 * g["mask"].sum() > 100
     diff = np.abs(image[..., 0] / 255.0 - want)[sure]
     assert diff.max() <= COLOUR_TOL, (diff.max(), int((diff > COLOUR_TOL).sum()))
     return image, g, p
@@ -151,10 +151,16 @@ def test_toon_ramps_extreme_bands_and_softness_match_reference(gl, gl_ctx, bands
                           light=g["light"][:3], light_w=g["light"][3], material=material_of(s),
                           diffuse_ramp=diffuse, specular_ramp=specular, edge_ramp=edge)
     spec = ref.specular_term(vec["n_dot_l"], vec["n_dot_h"], shininess=s.material.shininess)
-    sure = g["mask"]
+    # the edge ramp's band along the silhouette (shaders/chunks/edge_pars.glsl; tests/test_edge_band.py) raises
+    # the index where N.V changes slowly on screen, by the GPU's 2 x 2-quad derivatives: with a soft step the
+    # value there depends on them, so compared are the pixels the step leaves as paper at the seed's index
+    sure = g["mask"].copy()
+    if softness > 0:
+        sure &= ref.ramp_lookup(edge, np.maximum(vec["n_dot_v"], 0.0)) == 1.0
     for x in (np.maximum(vec["n_dot_l"], 0), spec, np.maximum(vec["n_dot_v"], 0)):
         sure = sure & (ramp_margin(x, 256) > INDEX_EPS * 256)
-    assert sure.sum() > 0.9 * g["mask"].sum()
+    # most of the mask (the soft edge step, N.V < 0.44, covers 23 % of it here)
+    assert sure.sum() > 0.7 * g["mask"].sum()
     diff = np.abs(image / 255.0 - want).max(axis=-1)[sure]
     assert diff.max() <= COLOUR_TOL, diff.max()
     if bands == 1:

@@ -345,11 +345,61 @@ def ramp_lookup(ramp, x):
     return values[index]
 
 
+#: the edge ramp's band, a fraction of the frame height (shaders/chunks/edge_pars.glsl: EDGE_BAND)
+EDGE_BAND = 0.08
+
+
+def _masked_slope(e, mask, axis, normal=None):
+    """Per-pixel derivative of ``e`` along ``axis``: central differences, one-sided where a neighbour is off
+    ``mask`` or, given ``normal`` (H, W, 3), across a crease (normals more than 20° apart: another primitive,
+    whose varyings the GPU's 2 x 2 quad does not see)."""
+    fwd = np.roll(e, -1, axis) - e
+    bwd = e - np.roll(e, 1, axis)
+    has_f = np.roll(mask, -1, axis)
+    has_b = np.roll(mask, 1, axis)
+    if normal is not None:
+        n = np.asarray(normal, np.float64)
+        has_f = has_f & (np.einsum("...i,...i->...", n, np.roll(n, -1, axis)) > 0.94)
+        has_b = has_b & (np.einsum("...i,...i->...", n, np.roll(n, 1, axis)) > 0.94)
+    edge = [slice(None)] * e.ndim
+    edge[axis] = -1
+    has_f[tuple(edge)] = False
+    edge[axis] = 0
+    has_b[tuple(edge)] = False
+    both = has_f & has_b
+    return np.where(both, 0.5 * (fwd + bwd), np.where(has_f, fwd, np.where(has_b, bwd, 0.0)))
+
+
+def edge_index(n_dot_v, *, threshold, frame_height, slope_scale=1.0, mask=None, normal=None):
+    """The edge ramp's index (shaders/chunks/edge_pars.glsl): ``max(e, threshold · d / (EDGE_BAND · H))``.
+
+    ``e = max(N·V, 0)`` per pixel (an image), ``d = e / |∇e|`` its linear distance to ``e = 0`` in pixels,
+    ``∇`` by central differences within ``mask`` (the object's pixels), one-sided at its rim and, given
+    ``normal``, at creases (the GPU takes it per 2 × 2 quad from one primitive's varyings, extrapolated past
+    its edges; ``slope_scale`` scales the slope).
+
+    Examples
+    --------
+    >>> e = np.tile(np.linspace(0.0, 0.3, 64), (4, 1))            # N.V rising 0.3 over 64 px
+    >>> edge_index(e, threshold=0.3, frame_height=100)[0, [1, 32, 63]].round(3).tolist()
+    [0.038, 1.2, 2.362]
+    >>> bool(edge_index(np.full((4, 4), 0.2), threshold=0.3, frame_height=100).min() > 1)   # a flat face
+    True
+    """
+    e = np.maximum(np.asarray(n_dot_v, np.float64), 0.0)
+    mask = np.ones(e.shape, bool) if mask is None else np.asarray(mask, bool)
+    gy, gx = _masked_slope(e, mask, 0, normal), _masked_slope(e, mask, 1, normal)
+    distance = e / np.maximum(np.hypot(gx, gy) * slope_scale, 1e-9)
+    return np.maximum(e, threshold * distance / (EDGE_BAND * frame_height))
+
+
 def shade_toon(position, normal, *, eye, light, light_w=1.0, material=None, diffuse_ramp, specular_ramp=None,
-               edge_ramp=None, face_normal=None):
+               edge_ramp=None, face_normal=None, edge_band=None):
     """Toon: ``edge(max(N·V,0)) · (Kd·diffuse(max(N·L,0)) + Ks·specular(specTerm))``, clamped to [0, 1].
 
     ``specular_ramp=None`` (no highlights) drops the specular term; ``edge_ramp=None`` uses 1.
+    ``edge_band=(threshold, frame_height, mask)`` reads the edge ramp at :func:`edge_index` of the image
+    (the shaders' band along the silhouette); ``None``, at ``max(N·V, 0)`` (the seed's ramp).
 
     Examples
     --------
@@ -364,5 +414,8 @@ def shade_toon(position, normal, *, eye, light, light_w=1.0, material=None, diff
         spec = specular_term(vec["n_dot_l"], vec["n_dot_h"], shininess=shininess)
         color = color + fields["specular"] * ramp_lookup(specular_ramp, spec)[..., None]
     if edge_ramp is not None:
-        color = color * ramp_lookup(edge_ramp, np.maximum(vec["n_dot_v"], 0.0))[..., None]
+        index = np.maximum(vec["n_dot_v"], 0.0) if edge_band is None else \
+            edge_index(vec["n_dot_v"], threshold=edge_band[0], frame_height=edge_band[1], mask=edge_band[2],
+                       normal=vec["N"])
+        color = color * ramp_lookup(edge_ramp, index)[..., None]
     return np.clip(color, 0.0, 1.0)
