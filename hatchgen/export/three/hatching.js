@@ -261,7 +261,7 @@ function float(value) {
  * @param {number[]} [options.uvScale=[1, 1]]  atlas repeats per unit of the mesh's uv
  * @param {boolean} [options.highlights=true]  paper where the Phong highlight term > 0.1..0.3
  * @param {number} [options.shininess=32]
- * @param {boolean} [options.silhouettes=true] multiply by the edge ramp at N.V
+ * @param {boolean} [options.silhouettes=true] multiply by the edge ramp at N.V, kept to a band along the silhouette
  * @param {boolean} [options.blend=true]       blend the two neighbouring tones (else the nearest)
  * @param {THREE.ColorRepresentation} [options.ink=0x000000]
  * @param {THREE.ColorRepresentation} [options.paper=0xffffff]
