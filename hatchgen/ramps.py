@@ -44,6 +44,9 @@ __all__ = ["KINDS", "DEFAULT_THRESHOLD", "ramp_params", "make_ramp"]
 
 KINDS = ("diffuse", "specular", "edge")
 DEFAULT_THRESHOLD = {"diffuse": 0.5, "specular": 0.5, "edge": 0.3}
+#: the edge ramp is kept to a band along the silhouette at most this fraction of the frame height wide
+#: (shaders/chunks/edge_pars.glsl, the three.js material, renderer.measure.reference.edge_index)
+EDGE_BAND = 0.08
 WIDTH_RANGE = (2, 4096)
 BANDS_RANGE = (1, 256)
 

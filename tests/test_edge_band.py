@@ -6,15 +6,14 @@ import numpy as np
 import pytest
 
 from hatchgen.pixels import brightness
-from renderer.meshes import build_mesh, sphere
+from renderer.meshes import box, sphere
 from renderer.scene import parse_scene
 
 
-def _box():
-    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
-    faces = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
-    return build_mesh(corners, np.array(faces), name="box")
+def _facing(g):
+    """N.V per pixel of a G-buffer."""
+    eye = g["eye"] - g["position"]
+    return np.einsum("...i,...i->...", g["normal"], eye / np.linalg.norm(eye, axis=-1, keepdims=True))
 
 
 @pytest.mark.parametrize("shader", ["penink", "toon", "gooch"])
@@ -22,11 +21,10 @@ def test_a_flat_face_at_a_grazing_angle_is_not_filled_with_ink(renderer, gl_ctx,
     """The default camera sees the box's top at N.V about 0.3 (below the edge threshold everywhere): the
     seed's ramp inked all of it (mean brightness under 0.05); within the band it keeps its shading."""
     scene = parse_scene({"output": {"size": [384, 384]}, "style": {"shader": shader}})
-    mesh = _box()
+    mesh = box()
     image, g = brightness(renderer.render(scene, mesh=mesh)), renderer.gbuffer(scene, mesh=mesh)
     top = g["mask"] & (g["normal"][..., 1] > 0.99)
-    eye = g["eye"] - g["position"]
-    facing = np.einsum("...i,...i->...", g["normal"], eye / np.linalg.norm(eye, axis=-1, keepdims=True))
+    facing = _facing(g)
     assert top.sum() > 2000 and np.median(facing[top]) < scene.style.edge_threshold   # the case: below the step
     assert image[top].mean() > 0.3, f"{shader}: the top face is {image[top].mean():.3f} bright (inked over)"
 
@@ -37,8 +35,7 @@ def test_a_smooth_models_outline_band_is_kept(renderer, gl_ctx):
     scene = parse_scene({"output": {"size": [384, 384]}})
     mesh = sphere(96)
     image, g = brightness(renderer.render(scene, mesh=mesh)), renderer.gbuffer(scene, mesh=mesh)
-    eye = g["eye"] - g["position"]
-    facing = np.einsum("...i,...i->...", g["normal"], eye / np.linalg.norm(eye, axis=-1, keepdims=True))
+    facing = _facing(g)
     band = g["mask"] & (facing < 0.25) & (facing > 0.02)
     inside = g["mask"] & (facing > 0.45) & (facing < 0.6)
     assert band.sum() > 1000
@@ -55,7 +52,7 @@ def test_the_float64_reference_draws_the_same_band(renderer, gl_ctx):
 
     scene = parse_scene({"output": {"size": [256, 256]}, "style": {"shader": "toon", "highlights": False}})
     st, m = scene.style, scene.material
-    mesh = _box()
+    mesh = box()
     image = renderer.render(scene, mesh=mesh).astype(np.float64) / 255
     g = renderer.gbuffer(scene, mesh=mesh)
     kw = dict(eye=g["eye"], light=g["light"][:3], light_w=g["light"][3],

@@ -99,13 +99,10 @@ def test_a_flat_face_at_a_grazing_angle_keeps_its_hatching(pages, renderer):
     """The default camera sees the box's top at N.V about 0.3, below the edge ramp's step everywhere: the
     material keeps the edge ramp to a band along the silhouette (as hatchrender's edge_pars chunk), so the
     top is hatched (the plain ramp at N.V inked all of it: mean brightness under 0.05)."""
-    from renderer.meshes import build_mesh
+    from renderer.meshes import box
 
-    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
-    box = build_mesh(corners, np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]), name="box")
     g = renderer.gbuffer(pages["scene"].replace(**{"camera.theta": 1.2, "camera.phi": 0.0, "camera.r": 3.5,
-                                                    "camera.fov": 40.0}), mesh=box)
+                                                    "camera.fov": 40.0}), mesh=box())
     top = g["mask"] & (g["normal"][..., 1] > 0.99)
     top &= np.roll(top, 3, 0) & np.roll(top, -3, 0) & np.roll(top, 3, 1) & np.roll(top, -3, 1)   # away from its rim
     image = pages["pages"]["box"]["image"]

@@ -5,7 +5,7 @@ Files (``<name>`` is the atlas's name):
 - ``<name>.hatching.bin``: every level's packed RGBA8 layers (:mod:`hatchgen.export.packed`), level 0
   first, layers of a level one after the other, rows from v = 0 up;
 - ``<name>.hatching.json``: format ``hatchgen-three-atlas`` version 1: tones, layers, size, per level its
-  side, byte offset and size, the measured darkness per tone and level, the edge ramp's values;
+  side, byte offset and size, the measured darkness per tone and level, the edge ramp's values, its threshold and its band (hatchgen.ramps.EDGE_BAND);
 - ``hatching.js``: ``loadHatchingAtlas(url)`` (one ``THREE.DataTexture`` per layer, ``mipmaps`` = the
   levels, ``generateMipmaps = false``), ``createHatchingMaterial({atlas, ...})`` (a ``ShaderMaterial``
   toned by the scene's lights) and ``loadToonRamp(url)``;
@@ -69,8 +69,9 @@ def toon_gradient_ramp(bands: int, *, width: int = 256) -> np.ndarray:
     return np.concatenate([np.full(width // 2, lit[0], np.uint8), lit])
 
 
-def _manifest(atlas, name: str, index: list, data_bytes: int, edge: np.ndarray) -> dict:
+def _manifest(atlas, name: str, index: list, data_bytes: int, edge: np.ndarray, edge_threshold: float) -> dict:
     from hatchgen.io.png_json import jsonable
+    from hatchgen.ramps import EDGE_BAND
 
     return {
         "format": FORMAT, "version": 1, "name": name, "style": atlas.style, "tones": atlas.tones,
@@ -78,7 +79,7 @@ def _manifest(atlas, name: str, index: list, data_bytes: int, edge: np.ndarray) 
         "packing": "RGBA8 layer k holds tones 3k..3k+3 (the last repeats the darkest); 255 = paper",
         "data": f"{name}.hatching.bin", "bytes": data_bytes, "levels": index,
         "darkness": jsonable(np.asarray(atlas.darkness()).T),  # [level][tone]
-        "edge_ramp": [int(v) for v in edge],
+        "edge_ramp": [int(v) for v in edge], "edge_threshold": float(edge_threshold), "edge_band": EDGE_BAND,
     }
 
 
@@ -108,7 +109,7 @@ def export_files(atlas, *, name=None, bands=(2, 3, 4, 5), edge_threshold: float 
                "dependencies": {"three": THREE_VERSION}}
     files = {
         f"{name}.hatching.bin": data,
-        f"{name}.hatching.json": dumps_json(_manifest(atlas, name, index, len(data), edge)),
+        f"{name}.hatching.json": dumps_json(_manifest(atlas, name, index, len(data), edge, edge_threshold)),
         "hatching.js": template("three", "hatching.js").encode(),
         "index.html": template("three", "index.html").replace("__HATCHGEN_NAME__", name).encode(),
         "package.json": (json.dumps(package, indent=2) + "\n").encode(),

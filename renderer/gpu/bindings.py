@@ -11,6 +11,7 @@ import math
 
 from hatchgen.errors import InputError
 from hatchgen.names import DIAGONAL_HATCH_STYLES
+from hatchgen.ramps import EDGE_BAND
 from renderer.gpu import programs as gp
 from renderer.scene.effects import effects
 from renderer.scene.shaders import EDGE_RAMP, REGISTRY, SHADER
@@ -40,7 +41,7 @@ def uniform_values(scene, setup: dict) -> dict:
         "uBeta": scene.gooch.beta, "uThresholdSoftness": st.threshold_softness,
         "uScreenTile": st.atlas_size / st.uv_scale[0], "uStrokeDensity": st.stroke_density,
         "uPixelFootprint": pixel_footprint(scene, setup),
-        "uEdgeThreshold": st.edge_threshold, "uFrameHeight": float(scene.output.size[1]),
+        "uEdgeScale": st.edge_threshold / (EDGE_BAND * scene.output.size[1]),
     }
 
 

@@ -345,10 +345,6 @@ def ramp_lookup(ramp, x):
     return values[index]
 
 
-#: the edge ramp's band, a fraction of the frame height (shaders/chunks/edge_pars.glsl: EDGE_BAND)
-EDGE_BAND = 0.08
-
-
 def _masked_slope(e, mask, axis, normal=None):
     """Per-pixel derivative of ``e`` along ``axis``: central differences, one-sided where a neighbour is off
     ``mask`` or, given ``normal`` (H, W, 3), across a crease (normals more than 20° apart: another primitive,
@@ -370,13 +366,13 @@ def _masked_slope(e, mask, axis, normal=None):
     return np.where(both, 0.5 * (fwd + bwd), np.where(has_f, fwd, np.where(has_b, bwd, 0.0)))
 
 
-def edge_index(n_dot_v, *, threshold, frame_height, slope_scale=1.0, mask=None, normal=None):
+def edge_index(n_dot_v, *, threshold, frame_height, mask=None, normal=None):
     """The edge ramp's index (shaders/chunks/edge_pars.glsl): ``max(e, threshold · d / (EDGE_BAND · H))``.
 
     ``e = max(N·V, 0)`` per pixel (an image), ``d = e / |∇e|`` its linear distance to ``e = 0`` in pixels,
     ``∇`` by central differences within ``mask`` (the object's pixels), one-sided at its rim and, given
     ``normal``, at creases (the GPU takes it per 2 × 2 quad from one primitive's varyings, extrapolated past
-    its edges; ``slope_scale`` scales the slope).
+    its edges). ``EDGE_BAND`` is :data:`hatchgen.ramps.EDGE_BAND`.
 
     Examples
     --------
@@ -389,7 +385,9 @@ def edge_index(n_dot_v, *, threshold, frame_height, slope_scale=1.0, mask=None, 
     e = np.maximum(np.asarray(n_dot_v, np.float64), 0.0)
     mask = np.ones(e.shape, bool) if mask is None else np.asarray(mask, bool)
     gy, gx = _masked_slope(e, mask, 0, normal), _masked_slope(e, mask, 1, normal)
-    distance = e / np.maximum(np.hypot(gx, gy) * slope_scale, 1e-9)
+    from hatchgen.ramps import EDGE_BAND
+
+    distance = e / np.maximum(np.hypot(gx, gy), 1e-9)
     return np.maximum(e, threshold * distance / (EDGE_BAND * frame_height))
 
 

@@ -13,9 +13,9 @@ import importlib
 _API = {"BUILTIN": "renderer.meshes.load", "MAX_FACES": "renderer.meshes.load", "MAX_FILE_BYTES": "renderer.meshes.load",
         "load_mesh": "renderer.meshes.load", "Mesh": "renderer.meshes.mesh", "build_mesh": "renderer.meshes.mesh",
         "quad": "renderer.meshes.primitives", "sphere": "renderer.meshes.primitives",
-        "torus": "renderer.meshes.primitives"}
+        "torus": "renderer.meshes.primitives", "box": "renderer.meshes.primitives"}
 
-__all__ = ["Mesh", "build_mesh", "load_mesh", "sphere", "torus", "quad", "BUILTIN", "MAX_FILE_BYTES", "MAX_FACES"]
+__all__ = ["Mesh", "build_mesh", "load_mesh", "sphere", "torus", "quad", "box", "BUILTIN", "MAX_FILE_BYTES", "MAX_FACES"]
 
 
 def __getattr__(name):

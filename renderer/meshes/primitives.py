@@ -1,4 +1,4 @@
-"""Analytic meshes: sphere, torus and a flat quad, with exact normals and uv.
+"""Analytic meshes: sphere, torus, a flat quad and a box, with exact normals and uv.
 
 All fit the unit bounding sphere centred at the origin (Y up), faces are
 counter-clockwise seen from outside, and normals are the analytic ones.
@@ -10,7 +10,7 @@ import numpy as np
 from hatchgen.errors import InputError
 from renderer.meshes.mesh import Mesh, orient_faces
 
-__all__ = ["sphere", "torus", "quad", "grid_faces"]
+__all__ = ["sphere", "torus", "quad", "box", "grid_faces"]
 
 
 def grid_faces(rows, cols):
@@ -128,3 +128,29 @@ def quad(*, half_size=np.sqrt(0.5), repeats=1.0, axis="z"):
     normals = np.tile(normal, (4, 1))
     faces, _ = orient_faces(positions, normals, grid_faces(1, 1))
     return Mesh(positions, normals, uv, faces, {"quad": np.arange(2)}, [f"quad facing +{axis.upper()}"])
+
+
+def box():
+    """A cube with flat faces (4 vertices and one normal each), uv 0..1 per face, fitting the unit sphere.
+
+    Examples
+    --------
+    >>> m = box()
+    >>> len(m.positions), len(m.faces), round(float(np.linalg.norm(m.positions, axis=1).max()), 6)
+    (24, 12, 1.0)
+    """
+    s = 1.0 / np.sqrt(3.0)
+    positions, normals, uv, faces = [], [], [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            normal = np.zeros(3)
+            normal[axis] = sign
+            u, v = np.eye(3)[(axis + 1) % 3], np.eye(3)[(axis + 2) % 3]
+            corners = [sign * s * normal + s * (a * u + b * v) for a, b in ((-1, -1), (1, -1), (-1, 1), (1, 1))]
+            positions.extend(corners)
+            normals.extend([normal] * 4)
+            uv.extend([(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)])
+            faces.extend((grid_faces(1, 1) + 4 * (len(positions) // 4 - 1)).tolist())
+    positions, normals = np.array(positions), np.array(normals)
+    faces, _ = orient_faces(positions, normals, np.array(faces))
+    return Mesh(positions, normals, np.array(uv), faces, {"box": np.arange(len(faces))}, ["box: a cube, flat faces"])

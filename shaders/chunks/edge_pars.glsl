@@ -8,13 +8,12 @@
 // sphere 0.00 %, torus 0.26 % of the pixels change; at 4 % the teapot's band narrowed where it is widest).
 #include <ramp_pars>
 uniform sampler2D uEdgeRamp;
-uniform float uEdgeThreshold;   // [style].edge_threshold: where the edge ramp steps
-uniform float uFrameHeight;     // pixels
-#define EDGE_BAND 0.08
+uniform float uEdgeScale;       // [style].edge_threshold / (EDGE_BAND x frame height in pixels);
+                                // EDGE_BAND: hatchgen.ramps.EDGE_BAND (renderer.gpu.bindings)
 
 float edge_factor(float viewTerm) {
     float slope = length(vec2(dFdx(viewTerm), dFdy(viewTerm)));     // N.V per pixel
     float distance = viewTerm / max(slope, 1e-9);                   // pixels to N.V = 0, linearly
-    float index = max(viewTerm, uEdgeThreshold * distance / (EDGE_BAND * uFrameHeight));
+    float index = max(viewTerm, distance * uEdgeScale);
     return ramp_at(uEdgeRamp, index);
 }

@@ -131,7 +131,7 @@ uniform vec3 ink;
 uniform vec3 paper;
 uniform float shininess;
 uniform float toneOverride;
-uniform float edgeThreshold;
+uniform float edgeScale;   // the manifest's edge_threshold / edge_band
 varying vec3 vNormal;
 varying vec3 vViewPosition;
 varying vec2 vUv;
@@ -158,13 +158,13 @@ float rampAt(sampler2D ramp, float x) {
 }
 
 // the edge ramp at N.V kept to a band along the silhouette, as hatchrender's (shaders/chunks/edge_pars.glsl):
-// where N.V / |grad N.V| (pixels to N.V = 0) exceeds 8 % of the frame height (2 / |d ndc.y / d pixel|) the
+// where N.V / |grad N.V| (pixels to N.V = 0) exceeds edge_band of the frame height (2 / |d ndc.y / d pixel|) the
 // index is raised above the threshold, so a flat face at a grazing angle keeps its hatching
 float edgeFactor(float viewTerm) {
 	float frameHeight = 2.0 / max(abs(dFdy(vClipYW.x / vClipYW.y)), 1e-9);
 	float slope = length(vec2(dFdx(viewTerm), dFdy(viewTerm)));
 	float distance = viewTerm / max(slope, 1e-9);
-	return rampAt(edgeRamp, max(viewTerm, edgeThreshold * distance / (0.08 * frameHeight)));
+	return rampAt(edgeRamp, max(viewTerm, distance * edgeScale / frameHeight));
 }
 
 void main() {
@@ -243,12 +243,6 @@ function displayColor(value) {
 	return new THREE.Color(value).convertLinearToSRGB();
 }
 
-// where the edge ramp (0 ink .. 255 paper) steps: the first texel past half, as a fraction of its width
-function edgeStep(ramp) {
-	const i = ramp.findIndex((v) => v >= 128);
-	return (i < 0 ? ramp.length : i) / ramp.length;
-}
-
 function float(value) {
 	return Number.isInteger(value) ? `${value}.0` : `${value}`;
 }
@@ -284,7 +278,7 @@ export function createHatchingMaterial({ atlas, uvScale = [1, 1], highlights = t
 		shininess: { value: shininess },
 		toneOverride: { value: tone === undefined ? -1 : tone },
 		edgeRamp: { value: null },
-		edgeThreshold: { value: edgeStep(atlas.edge_ramp) },
+		edgeScale: { value: atlas.edge_threshold / atlas.edge_band },
 	}]);
 	// merge() clones textures; give the material the atlas's own objects
 	uniforms.edgeRamp.value = atlas.edgeRamp;
