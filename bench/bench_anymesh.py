@@ -2,11 +2,11 @@
 
 Meshes (renderer.meshes.shapes): the reference sphere, the sphere with uv x 0.05 / x 20 / stretched /
 a colour-texture-style atlas, the displaced blob and the torus knot (no uv), and the uv-mapped teapot.
-Mappings: the default (object space, strokes along the height level sets, mip level from the depth), the
-same with ``mapping_level = "screen"`` (the GPU's level, the earlier behaviour), with
-``stroke_orientation = "axes"`` (the earlier default: each projection's own axes), with
-``stroke_orientation = "drawn"`` (the atlas as drawn, mirrored by the side faced), ``direction =
-"surface"``, and ``mapping = "uv"`` (the mesh's uv; the box projection for meshes without uv); for
+Mappings: the default (``mapping = "seamless"``: renderer.meshes.seamless, a per-mesh parameterization),
+the object mapping (the earlier default: projections, strokes along the height level sets, mip level from
+the depth), the same with ``mapping_level = "screen"`` (the GPU's level), with ``stroke_orientation =
+"axes"`` (each projection's own axes), with ``stroke_orientation = "drawn"`` (the atlas as drawn, mirrored
+by the side faced), ``direction = "surface"``, and ``mapping = "uv"`` (the mesh's uv; the box projection for meshes without uv); for
 the flicker also the stroke-free Phong render (``shader = "basic"``: how much of the flicker is the
 geometry moving). Default settings at ``--size`` (768²) for scale and seams
 (renderer.measure.stroke_metrics); the tone-curve scene (renderer.measure.compare.tone_scene, 512²) for
@@ -28,9 +28,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from hatchgen.benchkit import cpu_name, results_stem  # noqa: E402
 
-MAPPINGS = {"object (default)": {}, "object, screen level (before)": {"mapping_level": "screen"},
-            "object, axes (before)": {"stroke_orientation": "axes"},
-            "object, drawn": {"stroke_orientation": "drawn"},
+MAPPINGS = {"seamless (default)": {}, "object": {"mapping": "object"},
+            "object, screen level": {"mapping": "object", "mapping_level": "screen"},
+            "object, axes": {"mapping": "object", "stroke_orientation": "axes"},
+            "object, drawn": {"mapping": "object", "stroke_orientation": "drawn"},
             "surface": {"direction": "surface"}, "uv / box": {"mapping": "uv"}}
 PHONG = "phong (no strokes)"
 
@@ -89,6 +90,7 @@ def main(argv=None) -> int:
     ap.add_argument("--flicker-frames", type=int, default=24)
     ap.add_argument("--out", default="bench/results")
     ap.add_argument("--label", default="", help="appended to the file name (a second run on one date)")
+    ap.add_argument("--only", default="", help="only the mappings whose name contains this text")
     args = ap.parse_args(argv)
     from renderer.gpu.pipeline import Renderer
 
@@ -100,22 +102,23 @@ def main(argv=None) -> int:
         for name, mesh in test_meshes().items():
             variant = name.startswith("sphere ")   # the sphere variants differ only in uv
             for mapping, style in MAPPINGS.items():
-                if variant and mapping in ("surface", "object, axes (before)", "object, screen level (before)",
-                                           "object, drawn"):
+                if args.only not in mapping:
+                    continue
+                if variant and mapping in ("surface", "object, axes", "object, screen level", "object, drawn"):
                     continue
                 row = {"mesh": name, "mapping": mapping, **measure(renderer, mesh, style, size=args.size,
                                                                    flicker_frames=args.flicker_frames)}
                 rows.append(row)
                 print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
                       file=sys.stderr, flush=True)
-            if args.flicker_frames and not variant:
+            if args.flicker_frames and not variant and args.only in PHONG:
                 nan = float("nan")
                 rows.append({"mesh": name, "mapping": PHONG, "width_px": nan, "period_px": nan, "seam_share": nan,
                              "spearman": nan, "reversal": nan,
                              **turntable_flicker(renderer, mesh, {"shader": SHADER.basic}, frames=args.flicker_frames)})
     ref = {r["mapping"]: r for r in rows if r["mesh"] == "reference sphere" and r["mapping"] != PHONG}
     for r in rows:
-        base = ref.get(r["mapping"], ref["object (default)"])
+        base = ref.get(r["mapping"], ref.get("seamless (default)", next(iter(ref.values()))))
         r["width_vs_ref"] = r["width_px"] / base["width_px"]
         r["period_vs_ref"] = r["period_px"] / base["period_px"]
     date = dt.date.today().isoformat()

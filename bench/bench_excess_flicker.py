@@ -13,8 +13,8 @@ beyond the truth's own change there. Default shading (highlights and the edge ra
 turntables at 512², ``--degrees-per-frame`` 2 by default (renderer.bench.sweep.DEGREES_PER_FRAME, the
 ``flicker`` column of ``hatchrender bench``; 15 is a whole turn in 24 frames, bench_crawl.py's, where
 consecutive frames are 15° apart and the excess is mostly how far each frame is from its truth). Rows: the uv-mapped teapot (the
-baseline of issue 16), the default mapping on the teapot, the blob and the torus knot,
-``stroke_orientation = "drawn"`` on the three of them, the surface direction on the blob and the knot, and the stroke-free Phong render of each mesh (what the
+baseline of issue 16), the default mapping (seamless) on the teapot, the blob and the torus knot, the
+object mapping (the earlier default) and its ``stroke_orientation = "drawn"`` on the three of them, the surface direction on the blob and the knot, and the stroke-free Phong render of each mesh (what the
 geometry's own shading adds against its truth; ``--only phong`` runs just those). Writes ``OUT/excess_flicker_<date>[-label].md`` with the
 date, the GL_RENDERER string and the CPU name.
 
@@ -29,11 +29,14 @@ from pathlib import Path
 
 from renderer.scene.shaders import SHADER
 
-ROWS = [("teapot", "uv (the baseline)", {"mapping": "uv"}), ("teapot", "default", {}),
-        ("blob (no uv)", "default", {}), ("torus knot (no uv)", "default", {}),
-        ("teapot", "stroke_orientation drawn", {"stroke_orientation": "drawn"}),
-        ("blob (no uv)", "stroke_orientation drawn", {"stroke_orientation": "drawn"}),
-        ("torus knot (no uv)", "stroke_orientation drawn", {"stroke_orientation": "drawn"}),
+OBJECT = {"mapping": "object"}
+ROWS = [("teapot", "uv (the baseline)", {"mapping": "uv"}), ("teapot", "default (seamless)", {}),
+        ("blob (no uv)", "default (seamless)", {}), ("torus knot (no uv)", "default (seamless)", {}),
+        ("teapot", "object (the earlier default)", OBJECT), ("blob (no uv)", "object (the earlier default)", OBJECT),
+        ("torus knot (no uv)", "object (the earlier default)", OBJECT),
+        ("teapot", "object, stroke_orientation drawn", {**OBJECT, "stroke_orientation": "drawn"}),
+        ("blob (no uv)", "object, stroke_orientation drawn", {**OBJECT, "stroke_orientation": "drawn"}),
+        ("torus knot (no uv)", "object, stroke_orientation drawn", {**OBJECT, "stroke_orientation": "drawn"}),
         ("blob (no uv)", "surface", {"direction": "surface"}),
         ("torus knot (no uv)", "surface", {"direction": "surface"}),
         ("teapot", "phong (no strokes)", {"shader": SHADER.basic}), ("blob (no uv)", "phong (no strokes)", {"shader": SHADER.basic}),

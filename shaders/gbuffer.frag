@@ -2,7 +2,7 @@
 #include <common>
 #include <varyings_fragment>
 #include <lighting_pars>
-#ifdef MAPPING_OBJECT
+#if defined MAPPING_OBJECT || defined MAPPING_SEAMLESS
 #include <mapping_pars>
 #endif
 layout(location = 0) out vec4 outPosition;   // xyz world, w = 1 where covered

@@ -37,7 +37,15 @@ out float vMappingLevel;
 #ifndef VERTEX_LIGHTING
 uniform vec3 uEye;
 #endif
-#ifdef MAPPING_DRAWN
+#ifdef MAPPING_SEAMLESS
+// the seamless coordinates (renderer.meshes.seamless): isotropic and uMappingLevelBias coarser (steady under
+// a turntable); a dark tone takes back up to DARK_LEVELS of the foreshortening and the bias
+// (vMappingDarkShift, shaders/chunks/mapping_pars.glsl), so its crossing hatches do not blur into one
+#define GRAZING_LEVELS 0.0
+#define DARK_LEVELS 1.5
+uniform float uMappingLevelBias;
+out float vMappingDarkShift;
+#elif defined MAPPING_DRAWN
 #define GRAZING_LEVELS 0.0        // isotropic: the whole foreshortening (README, "At the project's flicker step")
 #else
 #define GRAZING_LEVELS 2.0
@@ -68,7 +76,12 @@ void main() {
     float facing = log2(max(gl_Position.w, 1e-6) * uPixelFootprint * uStrokeDensity * uMappingTexels);
     float cosine = abs(dot(safe_normalize(in_normal, vec3(0.0, 1.0, 0.0)),
                            safe_normalize(uEye - in_position, vec3(0.0, 1.0, 0.0))));
-    vMappingLevel = facing + max(0.0, -log2(max(cosine, 1e-3)) - GRAZING_LEVELS);
+    float grazing = -log2(max(cosine, 1e-3));
+    vMappingLevel = facing + max(0.0, grazing - GRAZING_LEVELS);
+#ifdef MAPPING_SEAMLESS
+    vMappingLevel += uMappingLevelBias;
+    vMappingDarkShift = min(grazing, DARK_LEVELS) + uMappingLevelBias;
+#endif
 #endif
 #ifdef VERTEX_LIGHTING
     // no face normal per vertex: a zero normal falls back to the view direction

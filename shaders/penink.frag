@@ -11,7 +11,7 @@
 #ifdef MODE_THRESHOLD
 #include <threshold_pars>
 #endif
-#ifdef MAPPING_OBJECT
+#if defined MAPPING_OBJECT || defined MAPPING_SEAMLESS
 #include <mapping_pars>
 #elif defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
 #include <direction_pars>

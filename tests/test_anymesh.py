@@ -128,10 +128,10 @@ def test_surface_direction_differs_from_uv(renderer, gl_ctx):
 
 
 def test_object_mapping_fetches_and_only_when_asked(renderer):
-    """The default reads the draw's two atlas levels (no mipmapped fetch, no explicit level: llvmpipe's slow
-    path); mapping_level = "screen" one trilinear fetch; mapping = "uv" none of the object mapping."""
-    default = parse_scene({})
-    screen = parse_scene({"style": {"mapping_level": "screen"}})
+    """The object mapping reads the draw's two atlas levels (no mipmapped fetch, no explicit level: llvmpipe's
+    slow path); mapping_level = "screen" one trilinear fetch; mapping = "uv" none of the object mapping."""
+    default = parse_scene({"style": {"mapping": "object"}})
+    screen = parse_scene({"style": {"mapping": "object", "mapping_level": "screen"}})
     uv = parse_scene({"style": {"mapping": "uv"}})
     assert "MAPPING_OBJECT" in effects(default) and "MAPPING_OBJECT" not in effects(uv)
     assert "MAPPING_LEVEL" in effects(default) and "MAPPING_LEVEL" not in effects(screen)
@@ -224,10 +224,12 @@ SIDE_VIEW = {"output": {"size": [512, 512]}, "camera": {"theta": 1.5708, "phi": 
 
 
 def test_side_strokes_run_along_the_height_level_sets(renderer, gl_ctx, reference):
-    """Seen from the side, the default cross-hatching runs horizontally (the level sets of y: X|Z borders continue)."""
-    hatch, _ = _doubled_angle_of_strokes(renderer, parse_scene(SIDE_VIEW), reference)
+    """Seen from the side, the object mapping's cross-hatching runs horizontally (the level sets of y: X|Z
+    borders continue)."""
+    level = parse_scene({**SIDE_VIEW, "style": {"mapping": "object"}})
+    hatch, _ = _doubled_angle_of_strokes(renderer, level, reference)
     assert np.median(hatch[:, 0]) > 0.6                 # (1, 0): horizontal; vertical strokes give -1
-    axes = parse_scene({**SIDE_VIEW, "style": {"stroke_orientation": "axes"}})   # the earlier default
+    axes = parse_scene({**SIDE_VIEW, "style": {"mapping": "object", "stroke_orientation": "axes"}})  # the earlier default
     assert np.median(_doubled_angle_of_strokes(renderer, axes, reference)[0][:, 0]) < -0.6
 
 
@@ -242,7 +244,7 @@ def test_bricks_keep_their_drawn_orientation(renderer, gl_ctx, reference):
 def test_top_strokes_run_in_rings_around_the_vertical(renderer, gl_ctx, reference):
     """Seen from above, the strokes of the Y projection turn to follow N x Y: rings around the pole."""
     top = parse_scene({"output": {"size": [512, 512]}, "camera": {"theta": 0.01, "r": 2.6},
-                       "light": {"theta": 0.6, "phi": 0.3}, "style": {"highlights": False}})
+                       "light": {"theta": 0.6, "phi": 0.3}, "style": {"mapping": "object", "highlights": False}})
     unit, where = _doubled_angle_of_strokes(renderer, top, reference, band=(0.3, 0.95))
     r = where[:, ::-1] - 255.5                           # (x, y) from the pole's image (the frame centre)
     keep = np.hypot(r[:, 0], r[:, 1]) > 40

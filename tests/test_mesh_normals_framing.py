@@ -160,13 +160,20 @@ def test_penink_hull_and_crease_lines_match_a_model_with_split_normals(renderer,
     """Pen-and-ink with the hull outline and crease lines: the shared-vertex model draws the same frame as the
     same model with its face normals written in the file."""
     v, f = getattr(shapes, name)()
-    scene = _tone_scene()
     fp, ff, fn = shapes.faceted(v, f)
-    creased = renderer.render(scene, mesh=build_mesh(v, f)).astype(int)
-    split = renderer.render(scene, mesh=build_mesh(fp, ff, normals=fn)).astype(int)
-    smooth = renderer.render(scene, mesh=build_mesh(v, f, crease_angle=180.0)).astype(int)
-    np.testing.assert_array_equal(creased, split)          # the same frame, outline and crease lines included
-    assert np.abs(smooth - split).max(axis=2).mean() > 5.0  # smooth normals draw another (measured 18.9, 12.5)
+    for mapping in ("object", "seamless"):
+        scene = _tone_scene(**{"style.mapping": mapping})
+        creased = renderer.render(scene, mesh=build_mesh(v, f)).astype(int)
+        split = renderer.render(scene, mesh=build_mesh(fp, ff, normals=fn)).astype(int)
+        smooth = renderer.render(scene, mesh=build_mesh(v, f, crease_angle=180.0)).astype(int)
+        if mapping == "object":
+            np.testing.assert_array_equal(creased, split)      # the same frame, outline and crease lines included
+        else:
+            # the same seamless uv per face, shifted by other whole tiles per chart for the upload
+            # (Mesh.uv_for_upload: the charts differ where the vertices are split): float32 rounding only
+            diff = np.abs(creased - split).max(axis=2)
+            assert diff.max() <= 1 and (diff > 0).mean() < 1e-3, (diff.max(), (diff > 0).sum())
+        assert np.abs(smooth - split).max(axis=2).mean() > 5.0  # smooth normals draw another (measured 18.9, 12.5)
 
 
 @pytest.mark.parametrize("name", FLAT_SHAPES)

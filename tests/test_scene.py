@@ -19,7 +19,7 @@ def test_empty_scene_is_penink_array_teapot(tmp_path):
     default = load_scene(None)
     assert (default.mesh, default.style, default.output) == (s.mesh, s.style, s.output)
     assert effects(s) == {"SHADER_PENINK", "MODE_ARRAY", "FRAGMENT_LIGHTING", "HIGHLIGHTS", "SILHOUETTES",
-                          "BLEND", "MIPMAP", "AA_EDGE", "MAPPING_OBJECT", "MAPPING_LEVEL"}   # pen-and-ink defaults to edge anti-aliasing
+                          "BLEND", "MIPMAP", "AA_EDGE", "MAPPING_SEAMLESS", "MAPPING_LEVEL"}   # pen-and-ink defaults to edge anti-aliasing
 
 
 @pytest.mark.parametrize("data, message", [

@@ -2,8 +2,8 @@
 
 Rows: the teapot, the sphere with a colour-texture-style atlas uv, the sphere with its uv scaled by
 0.05, the displaced blob and the torus knot (both without uv). Columns: before (``mapping = "uv"``:
-the mesh's uv, or the box projection where it has none), after (the default: object space at
-``stroke_density``), and ``direction = "surface"`` (the mesh's smoothed curvature field).
+the mesh's uv, or the box projection where it has none), the object projections (``mapping = "object"``,
+the previous default) and the default now (``mapping = "seamless"``: a parameterization per mesh).
 Writes ``assets/readme/anymesh.png``; deterministic.
 """
 from __future__ import annotations
@@ -26,8 +26,8 @@ def main() -> int:
     models = [("teapot", load_mesh("teapot", tessellation=12)), ("sphere, atlas uv", sphere_with_uv("atlas")),
               ("sphere, uv x 0.05", sphere_with_uv("small")), ("blob (no uv)", blob(6)),
               ("torus knot (no uv)", torus_knot())]
-    columns = [("before: mesh uv / box projection", {"mapping": "uv"}), ("after: default (object space)", {}),
-               ("direction = surface", {"direction": "surface"})]
+    columns = [("before: mesh uv / box projection", {"mapping": "uv"}), ("object projections", {"mapping": "object"}),
+               ("default: seamless", {})]
     renderer = Renderer()
     frames, labels = [], []
     try:

@@ -16,6 +16,7 @@ COMMANDS = {
     "shader": ("renderer.cli.shader", "shader", "Print the composed GLSL (vertex or fragment) of a scene's program."),
     "view": ("renderer.cli.view", "view", "Open the interactive viewer (seed's mouse and keys)."),
     "schema": ("renderer.cli.schema", "schema", "Print the JSON Schema of a scene file (or the table of scene keys)."),
+    "uv": ("renderer.cli.uv", "uv", "Write a mesh with its seamless atlas coordinates (GLB/OBJ/PLY) for an engine."),
 }
 
 

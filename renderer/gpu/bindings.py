@@ -16,7 +16,12 @@ from renderer.gpu import programs as gp
 from renderer.scene.effects import effects
 from renderer.scene.shaders import EDGE_RAMP, REGISTRY, SHADER
 
-__all__ = ["uniform_values", "mapping_levels", "texture_units", "bind_scene"]
+__all__ = ["uniform_values", "mapping_levels", "level_bias", "texture_units", "bind_scene", "SEAMLESS_LEVEL_BIAS"]
+
+#: levels the seamless mapping's isotropic level is raised by (shaders/mesh.vert, MAPPING_SEAMLESS): a
+#: turntable's compensated excess flicker falls (0 -> 0.5: blob 0.0035 -> 0.0033, torus knot 0.0036 -> 0.0032,
+#: 12 frames at 2 degrees, 512²); the dark tones take it back (shaders/chunks/mapping_pars.glsl)
+SEAMLESS_LEVEL_BIAS = 0.5
 
 
 def uniform_values(scene, setup: dict) -> dict:
@@ -32,8 +37,10 @@ def uniform_values(scene, setup: dict) -> dict:
     ((0.8, 0.8, 0.8), 128.0, (4, 4))
     """
     m, li, st = scene.material, scene.light, scene.style
+    # the seamless coordinates are in tiles already (a scale would break their whole-tile steps across edges)
+    uv_scale = (1.0, 1.0) if "MAPPING_SEAMLESS" in effects(scene) else st.uv_scale
     return {
-        "uViewProjection": setup["view_projection"], "uUvScale": st.uv_scale, "uEye": setup["eye"],
+        "uViewProjection": setup["view_projection"], "uUvScale": uv_scale, "uEye": setup["eye"],
         "uLightPosition": setup["light"], "uLightColor": li.color, "uShininess": m.shininess,
         "uKe": m.emissive, "uKa": m.ambient, "uKd": m.diffuse, "uKs": m.specular,
         "uGlobalAmbient": li.ambient, "uInk": st.ink, "uPaper": st.paper,
@@ -48,6 +55,23 @@ def uniform_values(scene, setup: dict) -> dict:
 def pixel_footprint(scene, setup: dict) -> float:
     """Side of a pixel at clip w = 1 on a plane facing the camera: ``2 / (P[1][1] H)`` (``uPixelFootprint``)."""
     return 2.0 / (float(setup["projection"][1][1]) * scene.output.size[1])
+
+
+def level_bias(scene) -> float:
+    """Levels the vertex stage adds to the mapping's level: :data:`SEAMLESS_LEVEL_BIAS` with ``MAPPING_SEAMLESS``, else 0.
+
+    The draw's level pair (:func:`mapping_levels`) stays the facing level's: the bias moves each fragment
+    towards the pair's coarse level, and beyond it to the coarse level itself (a bias in the pair as well
+    made the strokes coarser: 2.17 px wide against 1.96 px on the reference sphere at 768², and raised the
+    blob's seam share to 1.18 % from 0.73 %).
+
+    Examples
+    --------
+    >>> from renderer.scene import parse_scene
+    >>> level_bias(parse_scene({"style": {"mapping": "seamless"}})), level_bias(parse_scene({"style": {"mapping": "object"}}))
+    (0.5, 0.0)
+    """
+    return SEAMLESS_LEVEL_BIAS if "MAPPING_SEAMLESS" in effects(scene) else 0.0
 
 
 def mapping_levels(scene, setup: dict, *, size: int, levels: int) -> tuple:
@@ -118,8 +142,10 @@ def bind_scene(program, scene, fragment: str, setup: dict, textures) -> None:
     """Set ``scene``'s uniforms on ``program`` and bind its textures (none for the ``gbuffer`` stage)."""
     for name, value in uniform_values(scene, setup).items():
         gp.set_uniform(program, name, value)
-    if "MAPPING_OBJECT" in effects(scene):
+    feats = effects(scene)
+    if "MAPPING_OBJECT" in feats or "MAPPING_SEAMLESS" in feats:
         gp.set_uniform(program, "uMappingTurn", float(textures.atlas().style in DIAGONAL_HATCH_STYLES))
+        gp.set_uniform(program, "uMappingLevelBias", level_bias(scene))
         atlas = textures.atlas()
         gp.set_uniform(program, "uMappingTexels", float(atlas.size))   # MAPPING_LEVEL's texels
         gp.set_uniform(program, "uMappingLevelBase",

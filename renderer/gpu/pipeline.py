@@ -115,6 +115,7 @@ class Renderer:
         self._meshes: dict = {}         # (source, tessellation) -> Mesh
         self._mesh_buffers = PerObject()  # Mesh -> {"faces" | "parts": (vbo, ibo, count, PerObject program -> VAO)}
         self._views = PerObject()         # Mesh -> {(theta, phi): default view or None} ([camera].auto)
+        self._seamless = PerObject()      # Mesh -> {stroke density: the mesh with its seamless uv}
         self._textures = TextureCache()
         self._framebuffers: dict = {}   # see renderer.gpu.frame
         self._passes = None             # renderer.gpu.edges.ExtraPasses, made when a scene asks for a pass
@@ -156,6 +157,8 @@ class Renderer:
             if extra is not None:
                 extra.forget(mesh)
         self._views.pop(mesh)
+        for mapped in (self._seamless.pop(mesh) or {}).values():
+            self.forget(mapped)
         self._meshes = {k: m for k, m in self._meshes.items() if m is not mesh}
 
     # -- resources -------------------------------------------------------
@@ -222,6 +225,20 @@ class Renderer:
         field = self._field_buffer(mesh) if gp.uses_field(program) else None
         return vaos.get(program, lambda: gp.build_vao(self.ctx, program, vbo, ibo, field)), count
 
+    def mapped_mesh(self, scene: Scene, mesh):
+        """The mesh a draw of ``scene`` uploads: ``mesh`` itself, or with ``MAPPING_SEAMLESS`` the mesh with its
+        seamless uv at the scene's stroke density (:func:`renderer.meshes.seamless.seamless_mesh`, computed once
+        per mesh and density, disk-cached; same faces in the same order, so parts and face groups hold)."""
+        if "MAPPING_SEAMLESS" not in effects(scene):
+            return mesh
+        density = float(scene.style.stroke_density)
+        meshes = self._seamless.get(mesh, dict)
+        if density not in meshes:
+            from renderer.meshes.seamless import seamless_mesh
+
+            meshes[density] = seamless_mesh(mesh, density=density)
+        return meshes[density]
+
     def _field_buffer(self, mesh):
         """The mesh's direction field (``T T^T`` per vertex) as a vertex buffer, computed once per mesh (disk-cached)."""
         buffers = self._mesh_buffers.get(mesh, dict)
@@ -269,7 +286,7 @@ class Renderer:
             fragment = part_scene.style.shader
             program = self._program(part_scene, atlas=atlas)
             bind_scene(program, part_scene, fragment, setup, self._scene_textures(part_scene, atlas))
-            vao, total = self._vao(program, mesh, order)
+            vao, total = self._vao(program, self.mapped_mesh(part_scene, mesh), order)
             ctx.wireframe = REGISTRY[fragment].lines
             try:
                 vao.render(moderngl.TRIANGLES, vertices=total if count is None else count, first=first)
@@ -348,7 +365,7 @@ class Renderer:
         setup = camera_setup(scene)
         program = self._program(scene, SHADER.gbuffer)
         bind_scene(program, scene, SHADER.gbuffer, setup, self._scene_textures(scene))
-        vao, count = self._vao(program, mesh)
+        vao, count = self._vao(program, self.mapped_mesh(scene, mesh))
         size = tuple(scene.output.size)
         fbo = frame.gbuffer_target(ctx, self._framebuffers, size)
         frame.begin(ctx, fbo, size, (0.0, 0.0, 0.0, 0.0))
@@ -396,6 +413,7 @@ class Renderer:
         frame.release_framebuffers(self.ctx, self._framebuffers, rebind_default=not self._owns_ctx)
         self._programs, self._meshes, self._sources, self._framebuffers = {}, {}, {}, {}
         self._mesh_buffers, self._views, self._passes, self._edge_resolve = PerObject(), PerObject(), None, None
+        self._seamless = PerObject()
 
 
 def render(scene: Scene, *, mesh=None, atlas=None) -> np.ndarray:

@@ -31,7 +31,8 @@ def scene_program_features(scene, fragment: str, *, tones) -> tuple:
     features = set(effects(scene))
     values = {}
     if fragment == SHADER.gbuffer:
-        features = ({f for f in features if f.startswith("SHADER_") or f in ("MAPPING_OBJECT", "MAPPING_AXES", "MAPPING_DRAWN")}
+        features = ({f for f in features if f.startswith("SHADER_") or f in ("MAPPING_OBJECT", "MAPPING_AXES", "MAPPING_DRAWN",
+                                                                            "MAPPING_SEAMLESS")}
                     | {"SHADER_GBUFFER", "FRAGMENT_LIGHTING", "HIGHLIGHTS"})
     elif "MODE_ARRAY" in features:
         count = tones()

@@ -46,6 +46,7 @@ FEATURES = {
     "MAPPING_AXES": ("shader", "pen-and-ink, mapping object: strokes along each projection's own axes ([style].stroke_orientation = axes)"),
     "MAPPING_DRAWN": ("shader", "pen-and-ink, mapping object: the atlas as drawn on every projection, mirrored by the side faced, isotropic mip level ([style].stroke_orientation = drawn)"),
     "MAPPING_OBJECT": ("shader", "pen-and-ink: atlas projected along the object axis the normal faces most, at [style].stroke_density, strokes along the height level sets (one fetch)"),
+    "MAPPING_SEAMLESS": ("shader", "pen-and-ink: atlas coordinates from the mesh's seamless parameterization at [style].stroke_density (renderer.meshes.seamless: computed once per mesh, disk-cached); with MAPPING_LEVEL isotropic and biased coarser, finer in the dark tones"),
     "MAPPING_LEVEL": ("shader", "pen-and-ink, mapping object, trilinear: the mip level from the vertex stage, set by the distance (not the view angle) and raised only at grazing angles"),
     "DIRECTION_SCREEN": ("shader", "pen-and-ink: atlas looked up in screen space (fixed stroke direction on the page)"),
     "OUTLINE_SCREEN": ("state", "second pass: edges from depth and normal discontinuities of a G-buffer-lite target"),

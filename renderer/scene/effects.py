@@ -89,10 +89,15 @@ def effects(scene) -> frozenset:
             out.add("BLEND")
         if st.mode != "seed" and st.direction != "uv":
             out.add(f"DIRECTION_{st.direction.upper()}")
-        if st.mode != "seed" and st.mapping == "object" and st.direction != "screen":
+        # seamless with the surface direction: the field turns the object projections (renderer.meshes.seamless
+        # follows the height's level sets, not the field)
+        if st.mode != "seed" and st.direction != "screen" and (
+                st.mapping == "object" or (st.mapping == "seamless" and st.direction == "surface")):
             out.add("MAPPING_OBJECT")
             if st.stroke_orientation in ("axes", "drawn") and st.direction != "surface":
                 out.add(f"MAPPING_{st.stroke_orientation.upper()}")
+        elif st.mode != "seed" and st.mapping == "seamless" and st.direction == "uv":
+            out.add("MAPPING_SEAMLESS")
     if st.paper_texture == "grain":
         out.add("PAPER_GRAIN")
     if scene.parts:
@@ -104,7 +109,8 @@ def effects(scene) -> frozenset:
         out.add("MIPMAP")
         if st.filter.startswith("aniso"):
             out.add("ANISOTROPY")
-        elif "MAPPING_OBJECT" in out and st.mode == "array" and st.mapping_level == "depth":
+        elif ("MAPPING_OBJECT" in out or "MAPPING_SEAMLESS" in out) and st.mode == "array" \
+                and st.mapping_level == "depth":
             out.add("MAPPING_LEVEL")
     aa = aa_method(scene)
     if aa == "msaa":

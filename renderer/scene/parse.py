@@ -17,7 +17,7 @@ Examples
 >>> s.mesh.source, s.style.shader, s.style.mode, s.output.size
 ('teapot', 'penink', 'array', (1024, 1024))
 >>> sorted(effects(s))  # doctest: +NORMALIZE_WHITESPACE
-['AA_EDGE', 'BLEND', 'FRAGMENT_LIGHTING', 'HIGHLIGHTS', 'MAPPING_LEVEL', 'MAPPING_OBJECT', 'MIPMAP',
+['AA_EDGE', 'BLEND', 'FRAGMENT_LIGHTING', 'HIGHLIGHTS', 'MAPPING_LEVEL', 'MAPPING_SEAMLESS', 'MIPMAP',
  'MODE_ARRAY', 'SHADER_PENINK', 'SILHOUETTES']
 >>> sorted(effects(s.replace(**{"style.shader": "basic", "style.highlights": False, "output.samples": 0})))
 ['FRAGMENT_LIGHTING', 'SHADER_BASIC']

@@ -35,7 +35,7 @@ ATLAS_PRESETS = PRESET_NAMES                        # declared in hatchgen.names
 MODES = ("seed", "array", "threshold")
 OUTLINES = ("ramp", "screen", "hull", "none")      # silhouettes: N.V ramp, screen-space edges, inverted hull
 DIRECTIONS = ("uv", "surface", "screen")            # stroke direction: the mapping's axes, the mesh's field, the page
-MAPPINGS = ("object", "uv")                         # atlas coordinates: object-space projections, the mesh's uv
+MAPPINGS = ("seamless", "object", "uv")             # atlas coordinates: a per-mesh parameterization, object-space projections, the mesh's uv
 STROKE_ORIENTATIONS = ("level", "axes", "drawn")    # mapping object: height level sets (rings on tops), projection axes, the atlas as drawn
 MAPPING_LEVELS = ("depth", "screen")                # mapping object: mip level from the depth, or the GPU's (screen derivatives)
 PAPER_TEXTURES = ("none", "grain")
@@ -120,9 +120,12 @@ class StyleSection:
     silhouettes: bool = key("boolean", True, "outlines at all (false: outline none)")
     blend: bool = key("boolean", True, "array mode: blend the two tones next to the lighting")
     filter: str = key("choice", "trilinear", "atlas minification filter", choices=FILTERS)
-    mapping: str = key("choice", "object", "atlas coordinates: object (projected along the object axis the normal "
-                       "faces most, at stroke_density) or uv (the mesh's uv x uv_scale)", choices=MAPPINGS)
-    stroke_density: float = key("number", 2.0, "mapping object: atlas tiles per unit length (the mesh fits a unit "
+    mapping: str = key("choice", "seamless", "atlas coordinates: seamless (a parameterization computed once per mesh "
+                       "at stroke_density, continuous over the surface: rings along the height level sets, around "
+                       "tubes; with direction surface the object projections), object (projected along the object "
+                       "axis the normal faces most, at stroke_density) or uv (the mesh's uv x uv_scale)",
+                       choices=MAPPINGS)
+    stroke_density: float = key("number", 2.0, "mapping object / seamless: atlas tiles per unit length (the mesh fits a unit "
                                 "sphere)", lo=1e-3, hi=1e4)
     stroke_orientation: str = key("choice", "level", "mapping object: hatching along the level sets of the height "
                                   "(rings on tops; projections meet without seams), along each projection's own "

@@ -51,12 +51,27 @@
 // in the octant of the doubled angle (a polynomial angle instead of atan) and its direction is one of
 // three constants mirrored back (no cos / sin): teapot 1024², x Phong, interleaved runs: 0.05-0.08
 // cheaper than the Taylor series of the whole turn (which was 0.07-0.1 cheaper than atan, cos and sin).
+//
+// MAPPING_SEAMLESS ([style].mapping = "seamless", the default): no projection; the atlas coordinates are the
+// mesh's seamless uv (renderer.meshes.seamless: two stripe patterns along the height's level sets and
+// around tubes, whole tiles across every edge, computed once per mesh), so nothing here is chosen per
+// fragment. Its level (MAPPING_LEVEL) is isotropic and biased coarser (shaders/mesh.vert); where the tone
+// is dark (mapDarkness, set by the tone chunk, from DARK_TONE_LO to DARK_TONE_HI) the level comes down
+// by vMappingDarkShift, so the crossing hatches of the dark tones stay apart.
 uniform float uStrokeDensity;
 uniform float uMappingTurn;
 #define MAPPING_JITTER 0.2
 #define MAPPING_CELL 0.125
 #define MAPPING_TURNS 32.0
 #define RING_FALLBACK 0.15
+#ifdef MAPPING_SEAMLESS
+float mapDarkness = 0.0;     // 1 - lighting, set by the tone chunk before mapped_array()
+#define DARK_TONE_LO 0.6
+#define DARK_TONE_HI 0.8
+#ifdef MAPPING_LEVEL
+in float vMappingDarkShift;
+#endif
+#endif
 #ifdef MAPPING_LEVEL
 in float vMappingLevel;      // the fragment's mip level, from the vertex stage (shaders/mesh.vert)
 uniform sampler2DArray uAtlasFine;     // the draw's two atlas levels, each without mips (bilinear)
@@ -176,7 +191,11 @@ vec2 projection_uv(int axis) {
 
 // the chosen projection's atlas coordinates (also the G-buffer's uv)
 vec2 mapping_uv() {
+#ifdef MAPPING_SEAMLESS
+    return vUv;
+#else
     return projection_uv(mapAxis);
+#endif
 }
 
 #ifdef MAPPING_LEVEL
@@ -186,7 +205,12 @@ vec2 mapping_uv() {
 // 1024², CPU x Phong, one run: 1.32 against 1.35 for an if / else-if / else chain; no branch: +0.07)
 vec4 mapped_array(sampler2DArray tex, float layer) {
     vec3 c = vec3(mapping_uv(), layer);
-    float w = clamp(vMappingLevel - uMappingLevelBase, 0.0, 1.0);
+#ifdef MAPPING_SEAMLESS
+    float level = vMappingLevel - vMappingDarkShift * smoothstep(DARK_TONE_LO, DARK_TONE_HI, mapDarkness);
+#else
+    float level = vMappingLevel;
+#endif
+    float w = clamp(level - uMappingLevelBase, 0.0, 1.0);
     vec4 fine = vec4(0.0), coarse = vec4(0.0);
     if (w < 1.0) fine = texture(uAtlasFine, c);
     if (w > 0.0) coarse = texture(uAtlasCoarse, c);

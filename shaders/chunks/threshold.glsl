@@ -3,7 +3,7 @@
 #ifdef HIGHLIGHTS
     toneNorm *= 1.0 - smoothstep(0.1, 0.3, specTerm);
 #endif
-#if defined MAPPING_OBJECT
+#if defined MAPPING_OBJECT || defined MAPPING_SEAMLESS
     vec2 thresholdTexel = mapped_2d(uThreshold).rg;
 #elif defined DIRECTION_SURFACE || defined DIRECTION_SCREEN
     vec2 thresholdTexel = directed_2d(uThreshold).rg;
