@@ -29,6 +29,23 @@ LOD_PAGES = [(1, 2), (2, 2), (3, 2), (2, 4)]   # (level k, tone t): tone 4 is in
 BANDS = (2, 3, 5)
 
 
+KNOT_SIZE = 512
+
+
+def _write_knots(out):
+    """The torus knot as two GLB files: its seamless uv (``hatchrender uv``) and its box projection."""
+    import trimesh
+
+    from renderer.cli.uv import seamless_model_bytes
+    from renderer.meshes.shapes import torus_knot
+
+    knot = torus_knot()
+    (out / "knot_seamless.glb").write_bytes(seamless_model_bytes(knot, density=2.0, suffix=".glb"))
+    box = trimesh.Trimesh(vertices=knot.positions, faces=knot.faces, vertex_normals=knot.normals,
+                          visual=trimesh.visual.TextureVisuals(uv=knot.uv), process=False)
+    (out / "knot_box.glb").write_bytes(box.export(file_type="glb"))
+
+
 @pytest.fixture(scope="module")
 def pages(tmp_path_factory):
     eh.require_browser()
@@ -36,6 +53,7 @@ def pages(tmp_path_factory):
     atlas = load_atlas("crosshatch", size=512)
     write_export(out, export_files(atlas, engine="three", bands=BANDS), last="crosshatch.hatching.json")
     eh.link_node_modules(out)
+    _write_knots(out)
     scene = tone_scene(overrides={"output.size": [SIZE, SIZE], "output.samples": 0})
     view = eh.camera_query(scene, size=SIZE)
     light = "light=" + ",".join(repr(float(v)) for v in scene.light.directional)
@@ -53,6 +71,8 @@ def pages(tmp_path_factory):
         **{f"lighting_{kind}": f"mesh=sphere&{view.replace(light, far)}&antialias=0&material=lighting&lighttype={kind}"
                                f"&background={RED}" for kind in ("point", "spot")},
         "lighting_ambient": sphere + "&material=lighting&ambient=0.25",
+        **{f"knot_{uv}": f"model=knot_{uv}.glb&size={KNOT_SIZE}&antialias=0&highlights=0&silhouettes=0&background={RED}"
+           for uv in ("seamless", "box")},
     }
     shots = os.environ.get("HATCHGEN_README_SHOTS") == "1"   # make readme-shots: the README's picture
     if shots:
@@ -72,7 +92,8 @@ def pages(tmp_path_factory):
 def test_every_page_loads_without_console_problems(pages):
     for name, result in pages["pages"].items():
         assert result["problems"] == [], f"{name}: {result['problems']}"
-        assert result["image"].shape == (SIZE, SIZE, 3), name
+        side = KNOT_SIZE if name.startswith("knot_") else SIZE
+        assert result["image"].shape == (side, side, 3), name
     assert "SwiftShader" in pages["pages"]["teapot"]["renderer"]
 
 
@@ -155,3 +176,20 @@ def test_toon_ramp_gives_exactly_n_shades_in_the_right_places(pages, bands):
     inside &= binary_erosion(mask, iterations=3)[mask]
     assert inside.sum() > 1000
     assert np.array_equal(index[inside], band[inside])
+
+
+def test_the_seamless_coordinates_of_hatchrender_uv_hatch_the_knot_without_seams_in_three(pages):
+    """``hatchrender uv`` writes a GLB whose uv is the seamless parameterization; three.js's GLTFLoader and the
+    exported material draw it with a seam share (renderer.measure.stroke_metrics, here without the G-buffer:
+    the inner occlusions count too) well under the box projection's (the knot's own fallback uv)."""
+    from renderer.measure import stroke_metrics as sm
+
+    share = {}
+    for uv in ("seamless", "box"):
+        page = pages["pages"][f"knot_{uv}"]
+        assert page["problems"] == [], page["problems"]
+        image = page["image"]
+        mask = ~np.all(image == (255, 0, 0), axis=-1)
+        assert mask.mean() > 0.1
+        share[uv] = sm.seam_share(brightness(image), mask)["seam_share"]
+    assert share["seamless"] < 0.6 * share["box"], share     # measured 0.154 against 0.362
