@@ -288,3 +288,24 @@ def test_the_uv_command_rejects_bad_input(tmp_path, capsys, args, message):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and message in err[0] and "Traceback" not in err[0], err
     assert not list(tmp_path.rglob("a.*"))
+
+
+def test_a_level_top_gets_straight_strokes_and_a_crease_is_a_cut():
+    """A finely meshed slab (a CAD-like part): its top has no height gradient. The crease to the sides is a
+    cut (weld_smooth keeps crease splits), so the top is a part of its own whose field is its frame's fixed
+    direction and whose stripes run straight (welded across the crease, the top took rings parallel to its
+    edges with four singular points: the crease vertices' averaged normals pulled the field outward)."""
+    import trimesh
+
+    slab = trimesh.creation.box(extents=[2.0, 0.6, 2.0])
+    for _ in range(4):
+        slab = slab.subdivide()
+    mesh = build_mesh(slab.vertices, slab.faces)
+    wp, wf = seamless.weld_smooth(mesh.positions, mesh.faces, mesh.normals)
+    top = mesh.normals[mesh.faces].mean(1)[:, 1] > 0.99
+    assert not np.intersect1d(wf[top].ravel(), wf[~top].ravel()).size      # the top is its own part
+    uv, singular = seamless.seamless_uv(mesh, density=2.0)
+    g = _gradients(mesh.positions, mesh.faces, uv)[top & ~singular, 1]
+    g /= np.linalg.norm(g, axis=1, keepdims=True)
+    spread = np.degrees(np.arccos(np.clip(np.abs(g @ np.median(g, axis=0) / np.linalg.norm(np.median(g, axis=0))), 0, 1)))
+    assert singular[top].mean() < 0.01 and np.percentile(spread, 95) < 10.0, (singular[top].mean(), np.percentile(spread, 95))

@@ -5,7 +5,8 @@ coordinates differ by whole tiles (the atlas repeats) or, across a ridge of the 
 plus whole tiles, except at a few *singular* faces (a zero of a stripe pattern, a flip of the field).
 ``density`` tiles per unit length (the mesh fits a unit sphere). Steps (:func:`compute_seamless_uv`):
 
-1. weld vertices at the same position (uv and crease splits are not cuts);
+1. weld vertices at the same position unless their normals differ by more than CREASE_ANGLE
+   (:func:`weld_smooth`: uv and box-projection splits are not cuts, a crease is);
 2. a line field ``X`` (:func:`smooth_line_field`): the smoothest field near a guide, the height's gradient
    (the up axis projected onto the tangent plane: rings along the level sets, as on the teapot's own
    patch uv) and, on parts that are tubes (:func:`_tube_guide`), the direction around the tube; a tube's
@@ -29,10 +30,10 @@ import io
 
 import numpy as np
 
-__all__ = ["seamless_mesh", "seamless_uv", "compute_seamless_uv", "param_key", "smooth_line_field", "comb",
+__all__ = ["seamless_mesh", "seamless_uv", "compute_seamless_uv", "param_key", "smooth_line_field", "comb", "weld_smooth",
            "stripe_phases", "corner_phases", "PARAM_VERSION", "INVERSE_ITERATIONS", "DIRECT_MAX"]
 
-PARAM_VERSION = "4"
+PARAM_VERSION = "8"
 #: inverse iterations of the eigenvector (each one solve with the factorization)
 INVERSE_ITERATIONS = 12
 #: unknowns up to which a sparse LU solves (above: LOBPCG and conjugate gradients with algebraic multigrid;
@@ -54,6 +55,10 @@ ANISOTROPY = (0.1, 0.3)
 TUBE_SLENDERNESS = 3.0
 #: the tube guide's weight (the height's gradient weighs sin^2 of the slope, at most 1)
 TUBE_WEIGHT = 2.0
+#: faces meeting at more than this (degrees; renderer.meshes.normals.CREASE_ANGLE) are apart: their edge weighs
+#: CREASE_WEIGHT of its cotangent weight in the field's and the stripes' energies
+CREASE_ANGLE = 60.0
+CREASE_WEIGHT = 1e-3
 _UP = np.array([0.0, 1.0, 0.0])
 
 
@@ -69,15 +74,32 @@ def _cotangent_weights(positions, faces):
     return out
 
 
-def _edges(faces, cot):
-    """Unique undirected edges ``(i, j)`` with i < j and their summed, clamped cotangent weights."""
+def _edges(faces, cot, positions=None):
+    """Unique undirected edges ``(i, j)`` with i < j and their summed, clamped cotangent weights.
+
+    With ``positions``, an edge between two faces that meet at more than CREASE_ANGLE degrees (a crease: a
+    box's edge, a CAD model's) weighs CREASE_WEIGHT of its own: the field and the stripes on either side
+    barely pull on each other, so a level top keeps its own straight strokes instead of bending to meet
+    the sides' (the crease is drawn as a line anyway).
+    """
     ij = np.concatenate([faces[:, [1, 2]], faces[:, [2, 0]], faces[:, [0, 1]]])     # edge opposite corner 0, 1, 2
     weight = cot.T.reshape(-1)
     key = np.sort(ij, axis=1)
     unique, inverse = np.unique(key, axis=0, return_inverse=True)
-    w = np.bincount(inverse.reshape(-1), weights=weight, minlength=len(unique))
+    inverse = inverse.reshape(-1)
+    w = np.bincount(inverse, weights=weight, minlength=len(unique))
     scale = np.median(np.abs(w)) if len(w) else 1.0
-    return unique, np.maximum(w, 1e-3 * max(scale, 1e-300))
+    w = np.maximum(w, 1e-3 * max(scale, 1e-300))
+    if positions is not None and len(faces):
+        normal = np.cross(positions[faces[:, 1]] - positions[faces[:, 0]], positions[faces[:, 2]] - positions[faces[:, 0]])
+        normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
+        half = np.tile(normal, (3, 1))                              # the face of each half-edge
+        total = np.stack([np.bincount(inverse, weights=half[:, k], minlength=len(unique)) for k in range(3)], 1)
+        count = np.bincount(inverse, minlength=len(unique))
+        cosine = 0.5 * np.einsum("ij,ij->i", total, total) - 1.0    # two unit normals: |n1 + n2|^2 = 2 + 2 cos
+        crease = (count == 2) & (cosine < np.cos(np.radians(CREASE_ANGLE)))
+        w = np.where(crease, CREASE_WEIGHT * w, w)
+    return unique, w
 
 
 def _vertex_areas(positions, faces):
@@ -293,7 +315,7 @@ def smooth_line_field(positions, faces, normals, guide, *, length, areas=None, e
     import scipy.sparse as sp
     n = len(positions)
     if edges is None:
-        edges = _edges(faces, _cotangent_weights(positions, faces))
+        edges = _edges(faces, _cotangent_weights(positions, faces), positions)
     (ij, weight) = edges
     i, j = ij[:, 0], ij[:, 1]
     e1, e2 = _frames(normals)
@@ -344,7 +366,7 @@ def stripe_phases(positions, faces, field, *, frequency, sign=None, areas=None, 
     from scipy.sparse.csgraph import connected_components
     n = len(positions)
     if edges is None:
-        edges = _edges(faces, _cotangent_weights(positions, faces))
+        edges = _edges(faces, _cotangent_weights(positions, faces), positions)
     (ij, weight) = edges
     i, j = ij[:, 0], ij[:, 1]
     if sign is None:
@@ -439,7 +461,7 @@ def compute_seamless_uv(positions, faces, normals, *, density, field_length=FIEL
     """
     positions = np.asarray(positions, np.float64)
     faces = np.asarray(faces, np.int64)
-    edges = _edges(faces, _cotangent_weights(positions, faces))
+    edges = _edges(faces, _cotangent_weights(positions, faces), positions)
     areas = _vertex_areas(positions, faces)
     normals = np.asarray(normals, np.float64)
     g, _ = _fields(normals)
@@ -465,9 +487,52 @@ def compute_seamless_uv(positions, faces, normals, *, density, field_length=FIEL
     return uv, singular
 
 
+def weld_smooth(positions, faces, normals):
+    """``(positions, faces)`` with vertices at one position merged unless their normals differ by more than
+    CREASE_ANGLE: uv and box-projection splits are welded, crease splits kept (a box's top and sides become
+    separate parts, each with its own field and stripes).
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0.0, 0, 0], [1, 0, 0], [0, 0, 1]])
+    >>> n = np.array([[0.0, 0, 1]] * 3 + [[0.0, 1, 0]] * 3)                 # two faces at 90 degrees
+    >>> wp, wf = weld_smooth(p, np.array([[0, 1, 2], [3, 5, 4]]), n)
+    >>> len(wp), len(np.intersect1d(wf[0], wf[1]))                         # no vertex shared across the crease
+    (6, 0)
+    >>> len(weld_smooth(p, np.array([[0, 1, 2], [3, 5, 4]]), np.array([[0.0, 0, 1]] * 6))[0])
+    4
+    """
+    from renderer.meshes.directions import weld_vertices
+
+    wp, _, index = weld_vertices(positions, faces)
+    normals = np.asarray(normals, np.float64)
+    order = np.argsort(index, kind="stable")
+    starts = np.flatnonzero(np.r_[True, np.diff(index[order]) != 0])
+    sizes = np.diff(np.r_[starts, len(order)])
+    cluster = np.zeros(len(index), np.int64)            # per input vertex: its normal cluster at its position
+    limit = np.cos(np.radians(CREASE_ANGLE))
+    for start, size in zip(starts[sizes > 1], sizes[sizes > 1]):
+        members = order[start:start + size]
+        nm = normals[members]
+        if (nm @ nm[0] >= limit).all() and np.einsum("ij,ij->i", nm, nm.mean(0, keepdims=True)).min() >= limit:
+            continue
+        heads = []
+        for k, v in enumerate(members):                 # greedy: the first cluster whose head is close enough
+            for h, head in enumerate(heads):
+                if normals[v] @ normals[head] >= limit:
+                    cluster[v] = h
+                    break
+            else:
+                heads.append(v)
+                cluster[v] = len(heads) - 1
+    keys, inverse = np.unique(np.stack([index, cluster], 1), axis=0, return_inverse=True)
+    return wp[keys[:, 0]], inverse.reshape(-1)[np.asarray(faces, np.int64)]
+
+
 def param_key(positions, faces, *, density, field_length=FIELD_LENGTH, iterations=INVERSE_ITERATIONS) -> str:
     """Cache key: a SHA-256 of the mesh's positions and faces (float64 / int64 bytes) and the parameters."""
     settings = (PARAM_VERSION, float(density), float(field_length), ANISOTROPY, TUBE_SLENDERNESS, TUBE_WEIGHT,
+                CREASE_ANGLE, CREASE_WEIGHT,
                 int(iterations), EIGEN_ITERATIONS, DIRECT_MAX, CG_TOLERANCE)
     digest = hashlib.sha256(repr(settings).encode())
     digest.update(np.ascontiguousarray(positions, np.float64).tobytes())
@@ -491,7 +556,6 @@ def seamless_uv(mesh, *, density, cache_dir=None, field_length=FIELD_LENGTH, ite
     """
     from hatchgen.io.atomic import atomic_write_bytes, check_writable_dir
     from hatchgen.presets import cache_root
-    from renderer.meshes.directions import weld_vertices
     from renderer.meshes.mesh import vertex_normals
 
     key = param_key(mesh.positions, mesh.faces, density=density, field_length=field_length, iterations=iterations)
@@ -505,7 +569,7 @@ def seamless_uv(mesh, *, density, cache_dir=None, field_length=FIELD_LENGTH, ite
                 return uv, singular
         except (OSError, ValueError, KeyError):
             pass
-    wp, wf, _ = weld_vertices(mesh.positions, mesh.faces)
+    wp, wf = weld_smooth(mesh.positions, mesh.faces, mesh.normals)
     uv, singular = compute_seamless_uv(wp, wf, vertex_normals(wp, wf), density=density, field_length=field_length,
                                        iterations=iterations)
     root.mkdir(parents=True, exist_ok=True)
