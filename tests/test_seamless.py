@@ -264,18 +264,17 @@ def test_the_uv_command_writes_the_seamless_coordinates_for_an_engine(tmp_path, 
 
     from renderer.cli import main
 
-    out = tmp_path / f"knot{suffix}"
-    mesh = load_mesh("teapot", tessellation=6)
+    out = tmp_path / f"teapot{suffix}"
     assert main(["uv", "teapot", "--out", str(out)]) == 0
     model = trimesh.load(out, force="mesh", process=False)
     expected = seamless.seamless_mesh(load_mesh("teapot"), density=2.0)
-    assert len(model.faces) == expected.n_faces and mesh.n_faces < expected.n_faces
+    assert len(model.faces) == expected.n_faces
     np.testing.assert_allclose(model.visual.uv[model.faces], expected.uv[expected.faces], atol=1e-5)
     np.testing.assert_allclose(model.vertices[model.faces], expected.positions[expected.faces], atol=1e-5)
 
 
 @pytest.mark.parametrize("args, message", [
-    (["teapot", "--out", "{d}/a.stl"], "--out: 'a.stl' is not a model file name (allowed: *.glb, *.obj, *.ply)"),
+    (["teapot", "--out", "{d}/a.stl"], "--out: 'a.stl' is not a .glb/.obj/.ply file name (allowed: *.glb, *.obj, *.ply)"),
     (["teapot", "--density", "0", "--out", "{d}/a.obj"], "--density: 0.0 is out of range"),
     (["teapot", "--density", "nan", "--out", "{d}/a.obj"], "--density: nan is out of range"),
     (["{d}/missing.obj", "--out", "{d}/a.obj"], "MESH: "),

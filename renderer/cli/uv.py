@@ -35,12 +35,11 @@ def seamless_model_bytes(mesh, *, density: float, suffix: str) -> bytes:
     out = seamless_mesh(mesh, density=density)
     model = trimesh.Trimesh(vertices=out.positions, faces=out.faces, vertex_normals=out.normals,
                             visual=trimesh.visual.TextureVisuals(uv=out.uv), process=False)
-    kind = suffix[1:]
-    if kind == "obj":
+    if suffix == SUFFIX.obj:     # uv and normals, no material file beside it
         data = trimesh.exchange.obj.export_obj(model, include_normals=True, include_texture=True,
                                                write_texture=False, mtl_name=None)
-        return data.encode() if isinstance(data, str) else data
-    data = model.export(file_type=kind)
+    else:
+        data = model.export(file_type=suffix[1:])
     return data.encode() if isinstance(data, str) else data
 
 
@@ -68,19 +67,14 @@ def uv(mesh_source, out_file, density):
     import math
     from pathlib import Path
 
-    from hatchgen.io.atomic import atomic_write_bytes
-    from renderer.cli.helpers import check_out
+    from hatchgen.io.atomic import atomic_write_bytes, check_output_file
     from renderer.meshes import load_mesh
 
     if not (math.isfinite(density) and 1e-3 <= density <= 1e4):
         raise InputError(f"--density: {density!r} is out of range (allowed: 0.001 to 10000 tiles per unit)")
-    suffix = Path(out_file).suffix.lower()
-    if suffix not in UV_SUFFIXES:
-        raise InputError(f"--out: {Path(out_file).name!r} is not a model file name (allowed: "
-                         f"{', '.join('*' + s for s in UV_SUFFIXES)})")
     source = Path(mesh_source)
-    path = check_out(out_file, what="--out", suffix=suffix, inputs=[source] if source.exists() else [])
+    path = check_output_file(out_file, what="--out", suffixes=UV_SUFFIXES, inputs=[source] if source.exists() else [])
     mesh = load_mesh(mesh_source, label="MESH")
-    atomic_write_bytes(path, seamless_model_bytes(mesh, density=density, suffix=suffix))
+    atomic_write_bytes(path, seamless_model_bytes(mesh, density=density, suffix=path.suffix.lower()))
     click.echo(f"hatchrender: wrote {path} ({mesh.n_faces} faces, seamless uv at {density:g} tiles per unit)",
                err=True)

@@ -73,10 +73,8 @@ def _vertex_normals(positions, faces):
     return vertex_normals(positions, faces)
 
 
-def curvature_tensors(positions, faces, normals, *, traceless=True):
+def curvature_tensors(positions, faces, normals):
     """Per-vertex curvature tensor, traceless tangent part ``A`` (N, 3, 3) (steps 2 and 3 of the module).
-
-    ``traceless=False``: the whole tangent part ``P M P`` (its trace is twice the mean curvature).
 
     Per face, the second fundamental form is fitted to the normal differences
     along its three edges (least squares, Rusinkiewicz 2004) and written as a
@@ -129,9 +127,6 @@ def curvature_tensors(positions, faces, normals, *, traceless=True):
     for corner in range(3):
         wsum += np.bincount(f[:, corner], weights=twice_area, minlength=len(p))
     M = (total / np.where(wsum > 0, wsum, 1.0)[:, None]).reshape(-1, 3, 3)
-    if not traceless:
-        P = np.eye(3)[None] - n[:, :, None] * n[:, None, :]
-        return P @ M @ P
     return _traceless_tangent(M, n)
 
 

@@ -103,26 +103,22 @@ def _edges(faces, cot, positions=None):
 
 
 def _vertex_areas(positions, faces):
-    cross = np.cross(positions[faces[:, 1]] - positions[faces[:, 0]], positions[faces[:, 2]] - positions[faces[:, 0]])
-    area = np.linalg.norm(cross, axis=1) / 6.0
-    out = np.zeros(len(positions))
-    for k in range(3):
-        out += np.bincount(faces[:, k], weights=area, minlength=len(positions))
-    return np.maximum(out, 1e-300)
+    """Lumped vertex areas (renderer.meshes.directions'), kept positive for the mass matrix."""
+    from renderer.meshes.directions import _vertex_areas as areas
+
+    return np.maximum(areas(positions, faces), 1e-300)
 
 
-def _fields(normals):
-    """``(G, R)`` per vertex: the steepest ascent (up projected, normalized) and the ring ``G x N`` (u to the
-    right seen from outside, v up: the atlas keeps its handedness)."""
+def _steepest_ascent(normals):
+    """Per vertex the up axis projected onto the tangent plane, normalized (FIELD_LENGTH 0: the field itself;
+    exactly level: the x axis projected, the stripe pattern puts a zero there)."""
     g = _UP[None, :] - normals * normals[:, 1:2]
     length = np.linalg.norm(g, axis=1, keepdims=True)
     flat = length[:, 0] < 1e-9
-    if flat.any():     # exactly horizontal: any tangent will do (the stripe pattern puts a zero there)
-        alt = np.array([1.0, 0.0, 0.0]) - normals[flat] * normals[flat, 0:1]
-        g[flat] = alt
-        length[flat] = np.linalg.norm(alt, axis=1, keepdims=True)
-    g /= np.maximum(length, 1e-300)
-    return g, np.cross(g, normals)
+    if flat.any():
+        g[flat] = np.array([1.0, 0.0, 0.0]) - normals[flat] * normals[flat, 0:1]
+        length[flat] = np.linalg.norm(g[flat], axis=1, keepdims=True)
+    return g / np.maximum(length, 1e-300)
 
 
 def _multigrid(K, B):
@@ -218,40 +214,41 @@ def _frames(normals):
 def _tube_guide(positions, faces, normals, areas):
     """Doubled-angle guide (N,) complex in :func:`_frames`: around the tubes, on the parts that are tubes.
 
-    The curvature tensor (renderer.meshes.directions.curvature_tensors) gives the direction of largest
-    curvature ``e1`` and ``k1``, ``k2``. A connected part is a tube where at least TUBE_SHARE of its area is
-    curved one way only (``(k1 - k2) / (|k1| + |k2|)`` above TUBE_RATIO: a cylinder, a cone, a knot; not a
-    sphere, a blob or a teapot's body); on a tube the guide is ``e1`` (around it) with weight TUBE_WEIGHT
-    (the height's gradient weighs at most 1), so ``v`` climbs around the tube and ``u`` runs along it
-    however the tube turns. Other parts get no guide here (the height's level sets). Decided per part,
-    never per vertex: two guides that disagree by 90 degrees must not meet inside a part (where a blend
-    crosses over, the field has a singularity).
+    The curvature tensor's traceless part (renderer.meshes.directions.curvature_tensors) gives the direction
+    of largest curvature ``e1`` and the anisotropy ``k1 - k2``. A connected part is a tube where its
+    area-weighted median ``k1 - k2`` times its half-diagonal exceeds TUBE_SLENDERNESS (a tube thinner than
+    about a third of its extent: the torus knot, a torus, the teapot's spout; not a sphere, the blob, the
+    teapot's body); on a tube the guide is ``e1`` (around it) with weight TUBE_WEIGHT (the height's gradient
+    weighs at most 1), so ``v`` climbs around the tube and ``u`` runs along it however the tube turns. Other
+    parts get no guide here (the height's level sets). Decided per part, never per vertex: two guides that
+    disagree by 90 degrees must not meet inside a part (where a blend crosses over, the field has a
+    singularity).
     """
     import scipy.sparse as sp
     from scipy.sparse.csgraph import connected_components
 
     from renderer.meshes.directions import curvature_tensors
 
-    A = curvature_tensors(positions, faces, normals, traceless=False)
+    A = curvature_tensors(positions, faces, normals)
     e1, e2 = _frames(normals)
-    a11 = np.einsum("ni,nij,nj->n", e1, A, e1)
-    a22 = np.einsum("ni,nij,nj->n", e2, A, e2)
-    a12 = np.einsum("ni,nij,nj->n", e1, A, e2)
-    a = (a11 - a22) + 2j * a12                   # doubled angle of e1, |a| = k1 - k2
+    a = (np.einsum("ni,nij,nj->n", e1, A, e1) - np.einsum("ni,nij,nj->n", e2, A, e2)
+         + 2j * np.einsum("ni,nij,nj->n", e1, A, e2))        # doubled angle of e1, |a| = k1 - k2
     spread = np.abs(a)
-    k1, k2 = 0.5 * (a11 + a22 + spread), 0.5 * (a11 + a22 - spread)
-    ratio = spread / np.maximum(np.abs(k1) + np.abs(k2), 1e-300)      # 1 on a cylinder, 0 on a sphere
     e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
     n_comp, label = connected_components(sp.csr_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])),
                                                        shape=(len(positions),) * 2), directed=False)
-    slender = np.zeros(n_comp)
-    for c in range(n_comp):      # the part's area-weighted median of k1 - k2, times its half-diagonal
-        sel = label == c
-        order = np.argsort(spread[sel])
-        cum = np.cumsum(areas[sel][order])
-        median = spread[sel][order][np.searchsorted(cum, 0.5 * cum[-1])]
-        box = positions[sel].max(0) - positions[sel].min(0)
-        slender[c] = median * 0.5 * np.linalg.norm(box)
+    # per part: the area-weighted median of k1 - k2 (sorted by part, then spread) and the box's half-diagonal
+    order = np.lexsort((spread, label))
+    cum = np.cumsum(areas[order])
+    total = np.bincount(label, weights=areas, minlength=n_comp)
+    before = np.concatenate([[0.0], np.cumsum(total)[:-1]])
+    pos = np.searchsorted(cum, before + 0.5 * total)
+    median = spread[order][np.minimum(pos, len(order) - 1)]
+    low = np.full((n_comp, 3), np.inf)
+    high = np.full((n_comp, 3), -np.inf)
+    np.minimum.at(low, label, positions)
+    np.maximum.at(high, label, positions)
+    slender = median * 0.5 * np.linalg.norm(high - low, axis=1)
     tube = slender[label] >= TUBE_SLENDERNESS
     return np.where(tube, TUBE_WEIGHT * a / np.maximum(spread, 1e-300), 0.0)
 
@@ -281,10 +278,8 @@ def comb(field, edges, guide):
     tree = tree + tree.T
     n_comp, label = connected_components(tree, directed=False)
     sign = np.ones(n)
-    seen = np.zeros(n, bool)
     for root in np.unique(label, return_index=True)[1]:
         order, parent = breadth_first_order(tree, root, directed=False, return_predecessors=True)
-        seen[order] = True
         child = order[1:]
         step = np.where(np.einsum("ij,ij->i", field[child], field[parent[child]]) < 0.0, -1.0, 1.0)
         for c, p, s in zip(child, parent[child], step):      # parents come first in breadth-first order
@@ -406,7 +401,7 @@ def stripe_phases(positions, faces, field, *, frequency, sign=None, areas=None, 
     if small.any():              # the rest together: inverse iteration on one LU, normalized part by part
         sel = np.flatnonzero(small)
         idx = np.concatenate([sel, sel + n])
-        sub = A[idx][:, idx]
+        sub = A if small.all() else A[idx][:, idx]
         lu = _solver(sub + sp.diags(shift * mass2[idx]))
         lab, m = np.concatenate([label[sel], label[sel]]), mass2[idx]
         w = v[idx]
@@ -464,7 +459,6 @@ def compute_seamless_uv(positions, faces, normals, *, density, field_length=FIEL
     edges = _edges(faces, _cotangent_weights(positions, faces), positions)
     areas = _vertex_areas(positions, faces)
     normals = np.asarray(normals, np.float64)
-    g, _ = _fields(normals)
     raw = _UP[None, :] - normals * normals[:, 1:2]          # the height's gradient: short where the surface is level
     if field_length:
         tube = _tube_guide(positions, faces, normals, areas)
@@ -472,7 +466,10 @@ def compute_seamless_uv(positions, faces, normals, *, density, field_length=FIEL
                               extra=tube)
         tubes = tube != 0.0
         if tubes.any():          # a tube's field runs around it: comb it (the height's sign flips it twice a turn)
-            g[tubes] = comb(g, edges[0], raw)[tubes]
+            on_tube = tubes[edges[0][:, 0]] & tubes[edges[0][:, 1]]
+            g[tubes] = comb(g, edges[0][on_tube], raw)[tubes]
+    else:
+        g = _steepest_ascent(normals)
     r = np.cross(g, normals)
     frequency = 2.0 * np.pi * float(density)
     uv = np.empty((len(faces), 3, 2))
@@ -508,16 +505,15 @@ def weld_smooth(positions, faces, normals):
     normals = np.asarray(normals, np.float64)
     order = np.argsort(index, kind="stable")
     starts = np.flatnonzero(np.r_[True, np.diff(index[order]) != 0])
-    sizes = np.diff(np.r_[starts, len(order)])
     cluster = np.zeros(len(index), np.int64)            # per input vertex: its normal cluster at its position
     limit = np.cos(np.radians(CREASE_ANGLE))
-    for start, size in zip(starts[sizes > 1], sizes[sizes > 1]):
-        members = order[start:start + size]
-        nm = normals[members]
-        if (nm @ nm[0] >= limit).all() and np.einsum("ij,ij->i", nm, nm.mean(0, keepdims=True)).min() >= limit:
-            continue
+    group = np.repeat(np.arange(len(starts)), np.diff(np.r_[starts, len(order)]))
+    first = order[starts][group]                        # each vertex's group's first vertex, in sorted order
+    agree = np.einsum("ij,ij->i", normals[order], normals[first]) >= limit
+    for g in np.flatnonzero(np.logical_and.reduceat(agree, starts) == 0):   # a crease at this position
+        members = order[starts[g]:(starts[g + 1] if g + 1 < len(starts) else len(order))]
         heads = []
-        for k, v in enumerate(members):                 # greedy: the first cluster whose head is close enough
+        for v in members:                               # greedy: the first cluster whose head is close enough
             for h, head in enumerate(heads):
                 if normals[v] @ normals[head] >= limit:
                     cluster[v] = h
